@@ -1,0 +1,42 @@
+"""Free-surface detection: which particles get the Dirichlet condition P = 0 in eq 9.
+
+A particle is on the free surface when its kernel support is cut by the air:
+  - the divergence of position ∇·r (2 inside a 2-D fluid) falls below
+    ``divergence_threshold`` (default 1.5, Lee et al. 2008; Lind et al. 2012), or
+  - its density ρ*/ρ0 falls below ``density_threshold`` (Shao's 0.99; off by default,
+    0.0, because the density of a moving particle arrangement fluctuates by about 1 %
+    inside the fluid, which would punch pressure holes there).
+Wall and paddle particles count as neighbours in both sums, so fluid at a wall keeps a
+full support and is not mistaken for surface. Wall particles are surface particles
+where their own support is cut (above the water) or where they stand level with the
+surface of the fluid beside them (`walls_at_surface_level`).
+"""
+
+import numpy as np
+from numba import njit, prange
+
+
+def detect(div_r, rho, rho0, divergence_threshold=1.5, density_threshold=0.0):
+    """Boolean array, True on the free surface."""
+    free = div_r < divergence_threshold
+    if density_threshold > 0.0:
+        free |= rho < density_threshold * rho0
+    return free
+
+
+@njit(cache=True, parallel=True)
+def walls_at_surface_level(is_wall, fluid_free, z, start, index, tolerance):
+    """True for wall particles level with or above a neighbouring free-surface fluid
+    particle (z_wall ≥ z_surface − tolerance): at the waterline of a wall the pressure
+    is atmospheric, and a wall pressure there would push the surface off the wall."""
+    n = z.shape[0]
+    out = np.zeros(n, np.bool_)
+    for a in prange(n):
+        if not is_wall[a]:
+            continue
+        for k in range(start[a], start[a + 1]):
+            b = index[k]
+            if fluid_free[b] and z[a] >= z[b] - tolerance:
+                out[a] = True
+                break
+    return out

@@ -1,0 +1,215 @@
+"""One projection step of ISPH (eqs 6–9), calling only the terms the scene declared.
+
+    prediction   u* = u_t + Δt (g + ν∇²u)          r* = r_t + Δt u*          (eq 6)
+    pressure     ∇·(∇P/ρ*) = S at r*, P = 0 on the free surface               (eq 9, 14)
+    correction   u_{t+1} = u* − Δt ∇P/ρ*                                       (eq 7, 11)
+    position     r_{t+1} = r_t + ½ Δt (u_t + u_{t+1})                         (eq 8)
+    shifting     r_{t+1} += δr (optional)
+
+Wall particles are fixed and carry zero velocity. Their front layer is in the pressure
+solve wherever it touches fluid; the back layers get `boundaries.back_layer_pressure`.
+In every sum over neighbours a wall particle counts with the reference density ρ0.
+"""
+
+import time
+
+import numpy as np
+from numba import njit, prange
+
+from . import boundaries, free_surface, operators, pressure_poisson
+from .kernels import SUPPORT
+from .neighbours import find_neighbours
+from .particles import FLUID
+from .physics import shifting, viscosity
+
+
+@njit(cache=True, parallel=True)
+def has_neighbour(flag, start, index):
+    """True for particles with at least one neighbour whose ``flag`` is set."""
+    n = flag.shape[0]
+    out = np.zeros(n, np.bool_)
+    for a in prange(n):
+        for k in range(start[a], start[a + 1]):
+            if flag[index[k]]:
+                out[a] = True
+                break
+    return out
+
+
+class Timers(dict):
+    """Wall-clock seconds per stage of the step."""
+
+    def add(self, name, seconds):
+        self[name] = self.get(name, 0.0) + seconds
+
+
+class ProjectionStep:
+    """Advances a `Particles` state by one time step; keeps per-stage timings.
+
+    The terms that run are decided once from the scene (``terms``): gravity, the
+    pressure projection and the centred position update always; laminar viscosity when
+    ν > 0; shifting when enabled.
+    """
+
+    def __init__(self, scene, particles):
+        self.scene = scene
+        self.particles = particles
+        self.h = scene.h
+        self.dx = scene.dx
+        self.rho0 = scene.rho0
+        self.g = scene.gravity
+        self.mass = particles.mass
+        self.volume = self.mass / self.rho0
+        self.radius = SUPPORT * self.h
+        self.skin = 0.05 * self.dx
+        ppe = scene.section("pressure_solver")
+        self.alpha = float(ppe["density_weight"])
+        self.tolerance = float(ppe["tolerance"])
+        self.max_iterations = int(ppe["max_iterations"])
+        self.method = ppe["method"]
+        fs = scene.section("free_surface")
+        self.div_threshold = float(fs["divergence_threshold"])
+        self.rho_threshold = float(fs["density_threshold"])
+        sh = scene.section("shifting")
+        self.shifting = bool(sh["enabled"])
+        self.shift_coefficient = float(sh["coefficient"])
+        self.shift_max = float(sh["max_fraction"]) * self.dx
+        self.viscous = scene.nu > 0.0
+        self.terms = ["gravity", "pressure_projection"]
+        if self.viscous:
+            self.terms.append("laminar_viscosity")
+        if self.shifting:
+            self.terms.append("shifting")
+        self.timers = Timers()
+        self.last_solve = pressure_poisson.SolveStats()
+        self.free = np.zeros(particles.n, bool)
+        self.a_max = 0.0
+        self.wall_hits = 0  # corrections made by the no-penetration guard
+        self.refresh_density()
+
+    def refresh_density(self):
+        """Summation density and the free-surface flags at the current positions."""
+        P = self.particles
+        start, index = find_neighbours(P.x, P.z, np.ones(P.n, bool), self.radius)
+        P.rho[:] = operators.density(P.x, P.z, start, index, self.mass, self.h)
+        div_r = operators.position_divergence(P.x, P.z, start, index, self.volume, self.h)
+        self.free = free_surface.detect(div_r, P.rho, self.rho0, self.div_threshold,
+                                        self.rho_threshold)
+
+    def _effective_density(self, rho, fluid):
+        rho_eff = rho.copy()
+        rho_eff[~fluid] = self.rho0
+        return rho_eff
+
+    def step(self, dt):
+        P = self.particles
+        T = self.timers
+        fluid = P.kind == FLUID
+        everyone = np.ones(P.n, bool)
+
+        # --- neighbours and density at r_t, prediction (eq 6) ---
+        t0 = time.perf_counter()
+        start, index = find_neighbours(P.x, P.z, everyone, self.radius)
+        T.add("neighbours", time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        rho_t = operators.density(P.x, P.z, start, index, self.mass, self.h)
+        us = P.u.copy()
+        ws = P.w.copy()
+        ws[fluid] += dt * self.g
+        if self.viscous:
+            nu = np.full(P.n, self.scene.nu) + P.nu_t
+            rho_eff = self._effective_density(rho_t, fluid)
+            ax, az = viscosity.viscous_acceleration(P.x, P.z, P.u, P.w, rho_eff, nu, start,
+                                                    index, self.mass, self.h, fluid)
+            us += dt * ax
+            ws += dt * az
+        xs = P.x + dt * np.where(fluid, us, 0.0)
+        zs = P.z + dt * np.where(fluid, ws, 0.0)
+        T.add("prediction", time.perf_counter() - t0)
+
+        # --- neighbours and density at r* ---
+        t0 = time.perf_counter()
+        start, index = find_neighbours(xs, zs, everyone, self.radius + self.skin)
+        T.add("neighbours", time.perf_counter() - t0)
+
+        # --- pressure Poisson equation (eq 9) ---
+        t0 = time.perf_counter()
+        rho_star = operators.density(xs, zs, start, index, self.mass, self.h)
+        rho_eff = self._effective_density(rho_star, fluid)
+        div_r = operators.position_divergence(xs, zs, start, index, self.volume, self.h)
+        free = free_surface.detect(div_r, rho_star, self.rho0, self.div_threshold,
+                                   self.rho_threshold)
+        free |= free_surface.walls_at_surface_level(~fluid, free & fluid, zs, start, index,
+                                                    0.5 * self.dx)
+        wall_front = P.ppe_wall & has_neighbour(fluid, start, index)
+        unknown = ~free & (fluid | wall_front)
+        # walls enter the source with the velocity they would have if gravity acted on
+        # them too (u_wall + Δt g): the hydrostatic part of the wall condition
+        # (∂P/∂n = ρ g·n) is carried by the wall pressures, not by a spurious source.
+        ws_src = np.where(fluid, ws, ws + dt * self.g)
+        div_u = operators.divergence_difference(xs, zs, us, ws_src, rho_eff, start, index,
+                                                self.mass, self.h)
+        density_term = (self.rho0 - rho_t) / (self.rho0 * dt * dt)
+        # the density error is the fluid's; where the free surface cuts the kernel
+        # support the summation density is low without any expansion: no correction there
+        near_surface = has_neighbour(free, start, index)
+        density_term[~fluid | near_surface] = 0.0
+        source = div_u / dt + self.alpha * density_term
+        back = P.backing >= 0
+        extrap = np.zeros(P.n, bool)
+        extrap[back] = unknown[P.backing[back]]
+        gax = np.zeros(P.n)
+        gaz = np.full(P.n, self.g)
+        p_known = np.where(unknown, P.p, 0.0)
+        A, b, row = pressure_poisson.assemble(xs, zs, rho_eff, p_known, source, unknown,
+                                              start, index, self.mass, self.h, extrap,
+                                              self.rho0, gax, gaz, near_surface,
+                                              (0.0, self.g))
+        T.add("ppe_assembly", time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        sol, stats = pressure_poisson.solve(A, b, P.p[unknown], self.tolerance,
+                                            self.max_iterations, self.method)
+        T.add("ppe_solve", time.perf_counter() - t0)
+        self.last_solve = stats
+
+        # --- correction (eq 7) and centred position update (eq 8) ---
+        t0 = time.perf_counter()
+        p_new = np.zeros(P.n)
+        p_new[unknown] = sol
+        # back layers: the pressure of their front particle plus the hydrostatic
+        # difference (what the outputs show; the sums above extrapolate per pair)
+        boundaries.back_layer_pressure(p_new, xs, zs, P.backing, self.rho0, 0.0, self.g,
+                                       0.0, 0.0)
+        gx, gz = operators.pressure_gradient(xs, zs, p_new, rho_eff, start, index,
+                                             self.mass, self.h, fluid, extrap, self.rho0,
+                                             gax, gaz)
+        operators.pressure_gradient_renormalised(xs, zs, p_new, start, index,
+                                                 self.volume, self.h, fluid & free, extrap,
+                                                 self.rho0, gax, gaz, 0.1, free & ~fluid,
+                                                 gx, gz)
+        u_new = np.where(fluid, us - dt * gx, P.u)
+        w_new = np.where(fluid, ws - dt * gz, P.w)
+        x_new = P.x + 0.5 * dt * (P.u + u_new)
+        z_new = P.z + 0.5 * dt * (P.w + w_new)
+        acc = np.hypot(u_new - P.u, w_new - P.w)[fluid] / dt
+        self.a_max = float(acc.max()) if acc.size else 0.0
+        T.add("correction", time.perf_counter() - t0)
+
+        if self.shifting:
+            t0 = time.perf_counter()
+            dxs, dzs = shifting.shift(x_new, z_new, u_new, w_new, start, index, self.volume,
+                                      self.h, self.dx, dt, self.shift_coefficient,
+                                      self.shift_max, fluid, free)
+            x_new += dxs
+            z_new += dzs
+            T.add("shifting", time.perf_counter() - t0)
+
+        t0 = time.perf_counter()
+        self.wall_hits += boundaries.no_penetration(
+            x_new, z_new, u_new, w_new, fluid, P.ppe_wall, P.nx, P.nz, P.u, P.w, start, index,
+            0.5 * self.dx)
+        T.add("correction", time.perf_counter() - t0)
+
+        P.x, P.z, P.u, P.w, P.p, P.rho = x_new, z_new, u_new, w_new, p_new, rho_star
+        self.free = free
+        return stats

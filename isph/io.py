@@ -1,0 +1,195 @@
+"""netCDF writers and readers (the only module that knows about netCDF).
+
+`RunWriter` streams a run to ``DIR/particles.nc`` and ``DIR/gauges.nc`` (SPEC §4): each
+snapshot is appended as it is taken, so memory does not grow with the run. Both files
+are written under temporary names (``*.nc.part``) and renamed only by `finish`, so a run
+that fails or is killed leaves nothing that looks complete. `open_run` reads a run back
+as xarray datasets.
+"""
+
+import os
+import platform
+from pathlib import Path
+
+import netCDF4
+import numpy as np
+
+from . import __version__
+from .particles import KIND_NAMES, STATUS_NAMES, ACTIVE, LEFT_DOMAIN
+
+PARTICLE_VARS = {
+    "x": ("m", "horizontal position (positive landward)"),
+    "z": ("m", "vertical position (positive up)"),
+    "u": ("m s-1", "horizontal velocity"),
+    "w": ("m s-1", "vertical velocity"),
+    "p": ("Pa", "pressure"),
+    "rho": ("kg m-3", "summation density"),
+    "nu_t": ("m2 s-1", "SPS eddy viscosity"),
+}
+
+
+def _flag_attrs(var, names, long_name):
+    var.flag_values = np.arange(len(names), dtype=np.int8)
+    var.flag_meanings = " ".join(names)
+    var.long_name = long_name
+
+
+class RunWriter:
+    """Streams one run's particles and gauges to netCDF under temporary names."""
+
+    def __init__(self, out_dir, scene, particles):
+        self.dir = Path(out_dir)
+        self.dir.mkdir(parents=True, exist_ok=True)
+        self.final = {"particles": self.dir / "particles.nc", "gauges": self.dir / "gauges.nc"}
+        self.part = {k: v.with_suffix(".nc.part") for k, v in self.final.items()}
+        for path in list(self.final.values()) + list(self.part.values()):
+            if path.exists():
+                path.unlink()
+        self.n_total = particles.n_total
+        self.scene = scene
+        self._open_particles(particles)
+        self._open_gauges()
+        self.left = set()
+
+    def _common(self, ds, feature):
+        ds.Conventions = "CF-1.10"
+        ds.featureType = feature
+        ds.title = f"ISPH run of scene '{self.scene.name}'"
+        ds.scene = self.scene.to_yaml()
+        ds.scene_name = self.scene.name
+        ds.isph_version = __version__
+        ds.platform = f"{platform.system()} {platform.machine()} Python {platform.python_version()}"
+
+    def _open_particles(self, particles):
+        ds = netCDF4.Dataset(self.part["particles"], "w", format="NETCDF4")
+        self._common(ds, "trajectory")
+        ds.createDimension("time", None)
+        ds.createDimension("particle", self.n_total)
+        t = ds.createVariable("time", "f8", ("time",))
+        t.units = "s"
+        t.long_name = "simulated time"
+        t.standard_name = "time"
+        pid = ds.createVariable("particle", "i8", ("particle",))
+        pid.long_name = "particle id"
+        pid.cf_role = "trajectory_id"
+        pid[:] = np.arange(self.n_total)
+        kind = ds.createVariable("kind", "i1", ("particle",))
+        _flag_attrs(kind, KIND_NAMES, "particle kind")
+        k = np.zeros(self.n_total, np.int8)
+        k[particles.ids] = particles.kind
+        kind[:] = k
+        for name, (units, long_name) in PARTICLE_VARS.items():
+            v = ds.createVariable(name, "f4", ("time", "particle"), zlib=True, complevel=4,
+                                  chunksizes=(1, self.n_total), fill_value=np.float32(np.nan))
+            v.units = units
+            v.long_name = long_name
+        st = ds.createVariable("status", "i1", ("time", "particle"), zlib=True,
+                               chunksizes=(1, self.n_total))
+        _flag_attrs(st, STATUS_NAMES, "whether the particle is still simulated")
+        self.pds = ds
+
+    def _open_gauges(self):
+        sc = self.scene
+        ds = netCDF4.Dataset(self.part["gauges"], "w", format="NETCDF4")
+        self._common(ds, "timeSeries")
+        gauges, probes = sc.section("gauges"), sc.section("probes")
+        ds.createDimension("time", None)
+        ds.createDimension("gauge", len(gauges))
+        ds.createDimension("probe", len(probes))
+        t = ds.createVariable("time", "f8", ("time",))
+        t.units = "s"
+        t.long_name = "simulated time"
+        t.standard_name = "time"
+        gn = ds.createVariable("gauge_name", str, ("gauge",))
+        gn.cf_role = "timeseries_id"
+        gn.long_name = "wave gauge name"
+        gx = ds.createVariable("gauge_x", "f8", ("gauge",))
+        gx.units, gx.long_name = "m", "wave gauge position"
+        for i, g in enumerate(gauges):
+            gn[i] = g["name"]
+            gx[i] = g["x"]
+        pn = ds.createVariable("probe_name", str, ("probe",))
+        pn.long_name = "pressure probe name"
+        px = ds.createVariable("probe_x", "f8", ("probe",))
+        pz = ds.createVariable("probe_z", "f8", ("probe",))
+        px.units, px.long_name = "m", "pressure probe horizontal position"
+        pz.units, pz.long_name = "m", "pressure probe vertical position"
+        for i, p in enumerate(probes):
+            pn[i] = p["name"]
+            px[i] = p["x"]
+            pz[i] = p["z"]
+        eta = ds.createVariable("eta", "f4", ("gauge", "time"), fill_value=np.float32(np.nan))
+        eta.units, eta.long_name = "m", "free-surface elevation"
+        eta.standard_name = "sea_surface_height_above_mean_sea_level"
+        eta.coordinates = "gauge_x gauge_name"
+        pv = ds.createVariable("p", "f4", ("probe", "time"), fill_value=np.float32(np.nan))
+        pv.units, pv.long_name = "Pa", "pressure at the probe"
+        pv.coordinates = "probe_x probe_z probe_name"
+        ov = ds.createVariable("overtopping_volume", "f8", ("time",))
+        ov.units = "m2"
+        ov.long_name = "cumulative overtopping volume per metre of crest (m3 per m)"
+        orate = ds.createVariable("overtopping_rate", "f8", ("time",))
+        orate.units = "m2 s-1"
+        orate.long_name = "overtopping discharge per metre of crest"
+        self.gds = ds
+        self.n_gauge_samples = 0
+
+    def snapshot(self, t, particles, left_ids=()):
+        """Append one snapshot of all particles at time t (s)."""
+        ds = self.pds
+        k = ds.variables["time"].shape[0]
+        ds.variables["time"][k] = t
+        ids = particles.ids
+        for name in PARTICLE_VARS:
+            col = np.full(self.n_total, np.nan, np.float32)
+            col[ids] = getattr(particles, name)
+            ds.variables[name][k, :] = col
+        self.left.update(left_ids)
+        status = np.full(self.n_total, LEFT_DOMAIN, np.int8)
+        status[ids] = ACTIVE
+        ds.variables["status"][k, :] = status
+
+    def gauges(self, t, eta, probe_p, overtopping_volume=0.0, overtopping_rate=0.0):
+        """Append one sample of the gauges (m), probes (Pa) and overtopping at time t."""
+        ds = self.gds
+        k = self.n_gauge_samples
+        ds.variables["time"][k] = t
+        if len(eta):
+            ds.variables["eta"][:, k] = eta
+        if len(probe_p):
+            ds.variables["p"][:, k] = probe_p
+        ds.variables["overtopping_volume"][k] = overtopping_volume
+        ds.variables["overtopping_rate"][k] = overtopping_rate
+        self.n_gauge_samples += 1
+
+    def finish(self, metadata):
+        """Write the run's metadata, close and give both files their final names."""
+        for ds in (self.pds, self.gds):
+            for key, value in metadata.items():
+                ds.setncattr(key, value)
+            ds.close()
+        for key in self.final:
+            os.replace(self.part[key], self.final[key])
+
+    def abort(self):
+        """Close and remove the temporary files (a failed run leaves no outputs)."""
+        for ds in (self.pds, self.gds):
+            try:
+                ds.close()
+            except Exception:
+                pass
+        for path in self.part.values():
+            if path.exists():
+                path.unlink()
+
+
+def open_run(out_dir):
+    """The datasets of a finished run: ``(particles, gauges)`` as xarray Datasets, with the
+    scene name as a ``variant`` coordinate."""
+    import xarray as xr
+
+    out_dir = Path(out_dir)
+    particles = xr.open_dataset(out_dir / "particles.nc")
+    gauges = xr.open_dataset(out_dir / "gauges.nc")
+    name = particles.attrs.get("scene_name", out_dir.name)
+    return (particles.assign_coords(variant=name), gauges.assign_coords(variant=name))

@@ -1,0 +1,46 @@
+"""The SPH interpolation kernel: the cubic spline normalised in 2-D (SPEC §1).
+
+    W(r, h) = σ (1 − 1.5 q² + 0.75 q³)   for 0 ≤ q < 1
+            = σ · 0.25 (2 − q)³           for 1 ≤ q < 2
+            = 0                           for q ≥ 2,        q = r/h, σ = 10 / (7 π h²)
+
+W has units 1/m²; ``dw_dr`` is ∂W/∂r in 1/m³. The gradient with respect to particle a
+of W(|r_a − r_b|) is ``dw_dr(r) * (r_a − r_b) / r``.
+All functions are numba-compiled scalars so that the pair loops can inline them.
+"""
+
+import math
+
+from numba import njit
+
+SUPPORT = 2.0  # the kernel vanishes beyond SUPPORT * h
+
+
+@njit(cache=True, inline="always")
+def sigma(h):
+    """Normalisation constant σ = 10/(7πh²) of the 2-D cubic spline, 1/m²."""
+    return 10.0 / (7.0 * math.pi * h * h)
+
+
+@njit(cache=True, inline="always")
+def w(r, h):
+    """Kernel value W(r, h), 1/m², for a distance r ≥ 0 in m."""
+    q = r / h
+    if q < 1.0:
+        return sigma(h) * (1.0 - 1.5 * q * q + 0.75 * q * q * q)
+    if q < 2.0:
+        t = 2.0 - q
+        return sigma(h) * 0.25 * t * t * t
+    return 0.0
+
+
+@njit(cache=True, inline="always")
+def dw_dr(r, h):
+    """Radial derivative ∂W/∂r, 1/m³ (≤ 0)."""
+    q = r / h
+    if q < 1.0:
+        return sigma(h) / h * (-3.0 * q + 2.25 * q * q)
+    if q < 2.0:
+        t = 2.0 - q
+        return -sigma(h) / h * 0.75 * t * t
+    return 0.0

@@ -1,0 +1,41 @@
+"""Laminar viscosity, eq 15 (Morris-type Laplacian of velocity):
+
+    (ν∇²u)_a = Σ_b m_b · 2(ν_a + ν_b)/(ρ_a + ρ_b) · u_ab (r_ab·∇_a W_ab) / (|r_ab|² + η²)
+
+with η² = 0.01 h². ν (m²/s) per particle, so the SPS eddy viscosity adds to ν0 here.
+Wall and paddle particles carry their own velocity (no slip). Returns m/s².
+"""
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from ..kernels import dw_dr
+
+
+@njit(cache=True, parallel=True)
+def viscous_acceleration(x, z, u, v, rho, nu, start, index, mass, h, targets):
+    n = x.shape[0]
+    ax = np.zeros(n)
+    az = np.zeros(n)
+    eta2 = 0.01 * h * h
+    for a in prange(n):
+        if not targets[a]:
+            continue
+        sx = 0.0
+        sz = 0.0
+        for k in range(start[a], start[a + 1]):
+            b = index[k]
+            rx = x[a] - x[b]
+            rz = z[a] - z[b]
+            r = math.hypot(rx, rz)
+            if r <= 0.0:
+                continue
+            f = (mass * 2.0 * (nu[a] + nu[b]) / (rho[a] + rho[b])
+                 * r * dw_dr(r, h) / (r * r + eta2))
+            sx += f * (u[a] - u[b])
+            sz += f * (v[a] - v[b])
+        ax[a] = sx
+        az[a] = sz
+    return ax, az

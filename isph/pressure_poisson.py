@@ -1,0 +1,237 @@
+"""The pressure Poisson equation (eq 9 with the Laplacian of eq 14): assemble and solve.
+
+Eq 14 writes the Laplacian of particle a as
+
+    L_a(P) = Σ_b m_b · 8/(ρ_a + ρ_b)² · (P_a − P_b) (r_ab·∇_a W_ab) / (|r_ab|² + η²),
+
+η² = 0.01 h². With k_ab = −m_b · 8/(ρ_a + ρ_b)² · (r_ab·∇_a W_ab)/(|r_ab|² + η²) > 0
+(∇W points against r_ab), L_a = S_a becomes
+
+    Σ_b k_ab (P_a − P_b) = −S_a,
+
+one row per unknown particle. Neighbours whose pressure is known — free-surface
+particles (P = 0) and the back layers of walls (hydrostatic extrapolation, taken from the
+previous step) — move to the right-hand side, so the matrix is a symmetric M-matrix
+(k_ab = k_ba for equal masses), positive definite as soon as one row touches a known
+pressure, and preconditioned conjugate gradients apply. Assembly is numba, straight into
+CSR arrays with sorted column indices.
+
+The source (1/s²) is, with the density weight α of the scene:
+
+    S_a = (∇·u*)_a / Δt + α (ρ0 − ρ_t,a)/(ρ0 Δt²).
+
+Because the density summation moves as ρ* ≈ ρ_t − Δt ρ ∇·u*, α = 1 is the paper's
+density-invariant source (eq 9, (ρ0 − ρ*)/(ρ0 Δt²)) to first order in Δt, and α = 0 the
+divergence-free one; a small α (default 0.05) keeps the divergence-free form's quiet
+pressure and still pulls density errors back (Asai et al. 2012). The integrator takes
+∇·u* with the walls moving at u_wall + Δt g, so that the hydrostatic part of the wall
+condition is carried by the wall pressures and not by a spurious source at the wall.
+"""
+
+import math
+import time
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+from numba import njit, prange
+
+from .kernels import dw_dr
+
+
+@njit(cache=True, inline="always")
+def _k(rx, rz, rho_a, rho_b, mass, h, eta2):
+    r = math.hypot(rx, rz)
+    if r <= 0.0:
+        return 0.0
+    s = rho_a + rho_b
+    return -mass * 8.0 / (s * s) * r * dw_dr(r, h) / (r * r + eta2)
+
+
+@njit(cache=True, parallel=True)
+def laplacian(x, z, p, rho, start, index, mass, h):
+    """Eq 14 applied to a pressure field p: returns L_a, (Pa/m²)/(kg/m³)."""
+    n = x.shape[0]
+    out = np.zeros(n)
+    eta2 = 0.01 * h * h
+    for a in prange(n):
+        s = 0.0
+        for k in range(start[a], start[a + 1]):
+            b = index[k]
+            s -= _k(x[a] - x[b], z[a] - z[b], rho[a], rho[b], mass, h, eta2) * (p[a] - p[b])
+        out[a] = s
+    return out
+
+
+@njit(cache=True, parallel=True)
+def _count(row, start, index):
+    n = row.shape[0]
+    nnz = np.zeros(n, np.int64)
+    for a in prange(n):
+        if row[a] < 0:
+            continue
+        c = 1
+        for k in range(start[a], start[a + 1]):
+            if row[index[k]] >= 0:
+                c += 1
+        nnz[a] = c
+    return nnz
+
+
+@njit(cache=True, parallel=True)
+def _fill(x, z, rho, p_known, source, row, start, index, mass, h, offset, indices, data, rhs,
+          extrap, rho0, ax, az, air, gx_air, gz_air):
+    n = x.shape[0]
+    eta2 = 0.01 * h * h
+    for a in prange(n):
+        ra = row[a]
+        if ra < 0:
+            continue
+        pos = offset[a]
+        diag_pos = -1
+        diag = 0.0
+        b_rhs = -source[a]
+        placed = False
+        for k in range(start[a], start[a + 1]):
+            b = index[k]
+            if not placed and b > a:
+                diag_pos = pos
+                indices[pos] = ra
+                pos += 1
+                placed = True
+            kab = _k(x[a] - x[b], z[a] - z[b], rho[a], rho[b], mass, h, eta2)
+            rb = row[b]
+            if extrap[b]:
+                # P_b = max(0, P_a + Δ), Δ = ρ0 (g − a_b)·(r_b − r_a); the branch is taken
+                # from the last pressure. On the positive branch only Δ remains (no
+                # diagonal term); the zero branch is a Dirichlet neighbour.
+                delta = rho0 * (ax[b] * (x[b] - x[a]) + az[b] * (z[b] - z[a]))
+                if p_known[a] + delta > 0.0:
+                    b_rhs += kab * delta
+                    continue
+                diag += kab
+                continue
+            diag += kab
+            if rb >= 0:
+                indices[pos] = rb
+                data[pos] = -kab
+                pos += 1
+            else:
+                b_rhs += kab * p_known[b]
+        if not placed:
+            diag_pos = pos
+            indices[pos] = ra
+            pos += 1
+        if air[a]:
+            # the part of the kernel support in the air: its neighbours take the
+            # hydrostatic extrapolation P_a + ρ0 g·(r_b − r_a), and for a full support
+            # Σ_b k_ab (r_b − r_a) = 0, so the missing sum is −Σ_present k_ab (r_b − r_a)
+            mx = 0.0
+            mz = 0.0
+            for k in range(start[a], start[a + 1]):
+                b = index[k]
+                kk = _k(x[a] - x[b], z[a] - z[b], rho[a], rho[b], mass, h, eta2)
+                mx += kk * (x[a] - x[b])
+                mz += kk * (z[a] - z[b])
+            b_rhs += rho0 * (gx_air * mx + gz_air * mz)
+        data[diag_pos] = diag
+        rhs[ra] = b_rhs
+
+
+def row_numbers(unknown):
+    """Row of each particle in the system (-1 where the pressure is known)."""
+    row = np.full(unknown.shape[0], -1, dtype=np.int64)
+    row[unknown] = np.arange(int(np.count_nonzero(unknown)))
+    return row
+
+
+def assemble(x, z, rho, p_known, source, unknown, start, index, mass, h, extrap=None,
+             rho0=1000.0, ax=None, az=None, air=None, g_air=(0.0, 0.0)):
+    """The PPE as a CSR matrix A (SPD) and right-hand side b: A P = b on the unknowns.
+
+    ``rho``: density per particle used in eq 14 (kg/m³); ``p_known``: pressure of the
+    particles whose pressure is given, and for the unknowns the last pressure (Pa);
+    ``source``: S_a (1/s²). Particles flagged in ``extrap`` (wall back layers) take, in
+    the row of each particle a, the pressure max(0, P_a + ρ0 (g − a_b)·(r_b − r_a)),
+    (ax, az) = g − a_b per particle (m/s²): the wall condition ∂P/∂n = ρ0 (g − a_w)·n
+    without lag and keeping A symmetric; the floor at zero keeps a wall above the
+    waterline from sucking the fluid up. Rows flagged in ``air`` (next to the free
+    surface) have part of their kernel support in the air; those missing neighbours take
+    the hydrostatic extrapolation P_a + ρ0 g_air·(r_b − r_a), g_air (m/s²) the gravity
+    vector, so that a still surface has an exactly hydrostatic solution (without it the
+    cut support lowers the pressure below the surface by about ρ0 g dx/6).
+    Returns (A, b, row).
+    """
+    row = row_numbers(unknown)
+    nnz = _count(row, start, index)
+    offset = np.zeros(nnz.shape[0] + 1, np.int64)
+    np.cumsum(nnz, out=offset[1:])
+    m = int(np.count_nonzero(unknown))
+    indices = np.empty(offset[-1], np.int64)
+    data = np.empty(offset[-1])
+    rhs = np.zeros(m)
+    n = x.shape[0]
+    if extrap is None:
+        extrap = np.zeros(n, np.bool_)
+        ax = np.zeros(n)
+        az = np.zeros(n)
+    if air is None:
+        air = np.zeros(n, np.bool_)
+    _fill(x, z, rho, p_known, source, row, start, index, mass, h, offset, indices, data, rhs,
+          extrap, rho0, ax, az, air, float(g_air[0]), float(g_air[1]))
+    indptr = np.concatenate(([0], offset[1:][unknown]))
+    A = sp.csr_matrix((data, indices, indptr), shape=(m, m))
+    A.has_sorted_indices = True
+    return A, rhs, row
+
+
+class SolveStats:
+    """What the last solve cost: iterations, relative residual, seconds in setup and solve."""
+
+    __slots__ = ("iterations", "residual", "setup_s", "solve_s", "converged")
+
+    def __init__(self):
+        self.iterations = 0
+        self.residual = 0.0
+        self.setup_s = 0.0
+        self.solve_s = 0.0
+        self.converged = True
+
+
+def solve(A, b, x0, tolerance=1e-6, max_iterations=1000, method="cg"):
+    """Solve A P = b by preconditioned conjugate gradients, warm-started from ``x0``.
+
+    ``method``: ``cg`` (Jacobi preconditioner) or ``amg`` (pyamg smoothed aggregation as
+    the preconditioner). Returns (P, SolveStats).
+    """
+    stats = SolveStats()
+    if A.shape[0] == 0:
+        return np.zeros(0), stats
+    t0 = time.perf_counter()
+    bnorm = np.linalg.norm(b)
+    if bnorm == 0.0:
+        return np.zeros_like(b), stats
+    if method == "amg":
+        import pyamg
+
+        ml = pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=200)
+        M = ml.aspreconditioner(cycle="V")
+    else:
+        d = A.diagonal()
+        inv = 1.0 / d
+        M = spla.LinearOperator(A.shape, matvec=lambda v: inv * v, dtype=float)
+    t1 = time.perf_counter()
+    count = [0]
+
+    def tick(_):
+        count[0] += 1
+
+    x, info = spla.cg(A, b, x0=x0, rtol=tolerance, atol=0.0, maxiter=max_iterations,
+                      M=M, callback=tick)
+    t2 = time.perf_counter()
+    stats.iterations = count[0]
+    stats.residual = float(np.linalg.norm(b - A @ x) / bnorm)
+    stats.setup_s = t1 - t0
+    stats.solve_s = t2 - t1
+    stats.converged = info == 0
+    return x, stats

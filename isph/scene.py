@@ -1,0 +1,196 @@
+"""Read a YAML scene file, validate it and return a typed, immutable `Scene`.
+
+Validation happens here, once, before any work: a bad scene raises `SceneError` with one
+line that names the field (``fluid.rho0: -1 is less than or equal to the minimum of 0``)
+or, for an unknown key, the closest valid one.
+"""
+
+import copy
+import difflib
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import jsonschema
+import yaml
+
+
+class SceneError(ValueError):
+    """A scene file that cannot be run; the message is one line naming the field."""
+
+
+def _schema():
+    text = resources.files("isph").joinpath("schemas/scene.schema.yaml").read_text()
+    return yaml.safe_load(text)
+
+
+SCHEMA = _schema()
+
+
+def _path(error):
+    parts = []
+    for p in error.absolute_path:
+        parts.append(f"[{p}]" if isinstance(p, int) else (("." if parts else "") + str(p)))
+    return "".join(parts) or "(top level)"
+
+
+def _subschema(schema, path):
+    """The schema that applies at ``path`` (follows properties, items and $ref)."""
+    node = schema
+    for p in path:
+        if "$ref" in node:
+            node = SCHEMA["$defs"][node["$ref"].split("/")[-1]]
+        node = node["items"] if isinstance(p, int) else node.get("properties", {}).get(p, {})
+    if "$ref" in node:
+        node = SCHEMA["$defs"][node["$ref"].split("/")[-1]]
+    return node
+
+
+def _message(error):
+    where = _path(error)
+    if error.validator == "additionalProperties":
+        allowed = list(_subschema(SCHEMA, list(error.absolute_path)).get("properties", {}))
+        extra = sorted(set(error.instance) - set(allowed))
+        key = extra[0] if extra else "?"
+        prefix = "" if where == "(top level)" else where + "."
+        hint = difflib.get_close_matches(key, allowed, n=1)
+        tip = f" (did you mean '{hint[0]}'?)" if hint else f" (allowed: {', '.join(allowed)})"
+        return f"{prefix}{key}: unknown key{tip}"
+    if error.validator == "required":
+        missing = error.message.split("'")[1] if "'" in error.message else error.message
+        prefix = "" if where == "(top level)" else where + "."
+        return f"{prefix}{missing}: required key is missing"
+    return f"{where}: {error.message}"
+
+
+def _fill_defaults(schema, data):
+    """Insert the schema's defaults for absent keys (recursively, in place)."""
+    if "$ref" in schema:
+        schema = SCHEMA["$defs"][schema["$ref"].split("/")[-1]]
+    if isinstance(data, dict):
+        for key, sub in schema.get("properties", {}).items():
+            if key not in data and "default" in sub:
+                data[key] = copy.deepcopy(sub["default"])
+            if key in data:
+                _fill_defaults(sub, data[key])
+    elif isinstance(data, list) and "items" in schema:
+        for item in data:
+            _fill_defaults(schema["items"], item)
+
+
+def _check_consistency(d):
+    dom = d["domain"]
+    if dom["xmax"] <= dom["xmin"]:
+        raise SceneError("domain.xmax: must be greater than domain.xmin")
+    if dom["zmax"] <= dom["zmin"]:
+        raise SceneError("domain.zmax: must be greater than domain.zmin")
+    for i, reg in enumerate(d["fluid_regions"]):
+        x0, z0, x1, z1 = reg["box"]
+        if x1 <= x0 or z1 <= z0:
+            raise SceneError(f"fluid_regions[{i}].box: x1 > x0 and z1 > z0 are required")
+        if x0 < dom["xmin"] or x1 > dom["xmax"] or z0 < dom["zmin"] or z1 > dom["zmax"]:
+            raise SceneError(f"fluid_regions[{i}].box: lies outside the domain")
+    for name in ("gauges", "probes"):
+        for i, g in enumerate(d[name]):
+            if not dom["xmin"] <= g["x"] <= dom["xmax"]:
+                raise SceneError(f"{name}[{i}].x: {g['x']} lies outside the domain")
+            if "z" in g and not dom["zmin"] <= g["z"] <= dom["zmax"]:
+                raise SceneError(f"{name}[{i}].z: {g['z']} lies outside the domain")
+    if d["dx"] * 4 > min(dom["xmax"] - dom["xmin"], dom["zmax"] - dom["zmin"]):
+        raise SceneError(f"dx: {d['dx']} is too large for the domain")
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A validated scene. Lengths in m, times in s, densities in kg/m³.
+
+    ``data`` holds the complete scene with defaults filled in (what the outputs record);
+    the attributes are the typed views the solver uses.
+    """
+
+    data: dict
+    source: str = "<dict>"
+
+    @property
+    def name(self):
+        return self.data["name"]
+
+    @property
+    def dx(self):
+        return float(self.data["dx"])
+
+    @property
+    def h(self):
+        """Smoothing length h = h_factor·dx, m."""
+        return float(self.data["h_factor"]) * self.dx
+
+    @property
+    def duration(self):
+        return float(self.data["duration"])
+
+    @property
+    def rho0(self):
+        return float(self.data["fluid"]["rho0"])
+
+    @property
+    def nu(self):
+        return float(self.data["fluid"]["nu"])
+
+    @property
+    def gravity(self):
+        return float(self.data["gravity"])
+
+    @property
+    def domain(self):
+        return dict(self.data["domain"])
+
+    @property
+    def fluid_regions(self):
+        return [tuple(r["box"]) for r in self.data["fluid_regions"]]
+
+    @property
+    def solids(self):
+        return [[tuple(p) for p in s["polygon"]] for s in self.data["solids"]]
+
+    def section(self, key):
+        """A copy of one section of the scene (dict or list), defaults filled."""
+        return copy.deepcopy(self.data.get(key))
+
+    def to_yaml(self):
+        return yaml.safe_dump(self.data, sort_keys=False)
+
+
+def from_dict(data, source="<dict>"):
+    """Validate a scene given as a dict; raises SceneError."""
+    if not isinstance(data, dict):
+        raise SceneError(f"{source}: a scene must be a mapping of keys to values")
+    data = copy.deepcopy(data)
+    validator = jsonschema.Draft202012Validator(SCHEMA)
+    errors = sorted(validator.iter_errors(data), key=lambda e: (len(e.absolute_path), e.path))
+    if errors:
+        raise SceneError(_message(errors[0]))
+    _fill_defaults(SCHEMA, data)
+    _check_consistency(data)
+    return Scene(data=data, source=source)
+
+
+def load(path):
+    """Read and validate the scene file at ``path``; raises SceneError."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except FileNotFoundError:
+        raise SceneError(f"{path}: no such scene file") from None
+    except OSError as exc:
+        raise SceneError(f"{path}: cannot be read ({exc.strerror})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(exc, "problem", None) or "invalid YAML"
+        raise SceneError(f"{path}: YAML syntax error{where}: {problem}") from None
+    try:
+        return from_dict(data, source=str(path))
+    except SceneError as exc:
+        raise SceneError(f"{path}: {exc}") from None

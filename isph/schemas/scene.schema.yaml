@@ -1,0 +1,153 @@
+# JSON Schema (written as YAML) of a scene file. SPEC §4 lists the keys users rely on;
+# the README documents every key, its unit and its default.
+$schema: "https://json-schema.org/draft/2020-12/schema"
+type: object
+additionalProperties: false
+required: [name, dx, duration, output_interval, domain, fluid_regions]
+$defs:
+  point:
+    type: array
+    items: {type: number}
+    minItems: 2
+    maxItems: 2
+  polygon:
+    type: array
+    items: {$ref: "#/$defs/point"}
+    minItems: 3
+properties:
+  name: {type: string, pattern: "^[A-Za-z0-9_.-]+$"}
+  dx: {type: number, exclusiveMinimum: 0}
+  h_factor: {type: number, minimum: 1.0, maximum: 2.0, default: 1.2}
+  duration: {type: number, exclusiveMinimum: 0}
+  output_interval: {type: number, exclusiveMinimum: 0}
+  gauge_interval: {type: number, exclusiveMinimum: 0, default: 0.01}
+  fluid:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      rho0: {type: number, exclusiveMinimum: 0, default: 1000.0}
+      nu: {type: number, minimum: 0, default: 1.0e-6}
+  gravity: {type: number, default: -9.81}
+  domain:
+    type: object
+    additionalProperties: false
+    required: [xmin, xmax, zmin, zmax]
+    properties:
+      xmin: {type: number}
+      xmax: {type: number}
+      zmin: {type: number}
+      zmax: {type: number}
+  fluid_regions:
+    type: array
+    minItems: 1
+    items:
+      type: object
+      additionalProperties: false
+      required: [box]
+      properties:
+        box:
+          type: array
+          items: {type: number}
+          minItems: 4
+          maxItems: 4
+  solids:
+    type: array
+    default: []
+    items:
+      type: object
+      additionalProperties: false
+      required: [polygon]
+      properties:
+        polygon: {$ref: "#/$defs/polygon"}
+  porous:
+    type: array
+    default: []
+    items:
+      type: object
+      additionalProperties: false
+      required: [polygon]
+      properties:
+        polygon: {$ref: "#/$defs/polygon"}
+        drag_coefficient: {type: number, minimum: 0, default: 1.25}
+        porosity: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5}
+  paddle:
+    type: object
+    additionalProperties: false
+    required: [x, height, period, depth]
+    properties:
+      x: {type: number}
+      height: {type: number, exclusiveMinimum: 0}
+      period: {type: number, exclusiveMinimum: 0}
+      depth: {type: number, exclusiveMinimum: 0}
+      stroke: {type: number, exclusiveMinimum: 0}
+      ramp_periods: {type: number, minimum: 0, default: 2}
+      absorbing: {type: boolean, default: false}
+  gauges:
+    type: array
+    default: []
+    items:
+      type: object
+      additionalProperties: false
+      required: [name, x]
+      properties:
+        name: {type: string}
+        x: {type: number}
+  probes:
+    type: array
+    default: []
+    items:
+      type: object
+      additionalProperties: false
+      required: [name, x, z]
+      properties:
+        name: {type: string}
+        x: {type: number}
+        z: {type: number}
+  overtopping:
+    type: object
+    additionalProperties: false
+    required: [x, z_min]
+    properties:
+      x: {type: number}
+      z_min: {type: number}
+  physics:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      turbulence: {enum: [none, sps], default: none}
+      smagorinsky: {type: number, minimum: 0, default: 0.1}
+  pressure_solver:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      method: {enum: [cg, amg], default: cg}
+      tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.1, default: 1.0e-6}
+      max_iterations: {type: integer, minimum: 1, default: 1000}
+      density_weight: {type: number, minimum: 0, maximum: 1, default: 0.05}
+  free_surface:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      divergence_threshold: {type: number, minimum: 0, maximum: 2, default: 1.5}
+      density_threshold: {type: number, minimum: 0, maximum: 1, default: 0.0}
+  time_step:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      cfl: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.25}
+      force_factor: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 0.25}
+      dt_max: {type: number, exclusiveMinimum: 0, default: 0.002}
+      dt_min: {type: number, exclusiveMinimum: 0, default: 1.0e-6}
+  shifting:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      enabled: {type: boolean, default: true}
+      coefficient: {type: number, minimum: 0, default: 2.0}
+      max_fraction: {type: number, minimum: 0, maximum: 0.5, default: 0.1}

@@ -1,0 +1,196 @@
+"""The time loop: adaptive Δt, schedules for snapshots and gauges, progress and guards.
+
+`Simulation(scene).run(writer)` advances the scene to its duration. Snapshots go to the
+writer every ``output_interval`` and gauges, probes every ``gauge_interval`` (the first
+step past each scheduled time, so sample times are the actual step times).
+A run that produces NaN, loses particles through the numerical walls or whose time step
+collapses raises `InstabilityError` with a one-line cause.
+"""
+
+import logging
+import math
+import sys
+import time
+
+import numpy as np
+
+from . import diagnostics
+from .integrator import ProjectionStep
+from .particles import FLUID, from_scene
+from .timestep import stable_dt
+
+log = logging.getLogger("isph")
+
+
+def _next_time(t, every):
+    """The first multiple of ``every`` after t."""
+    return (math.floor(t / every + 1e-6) + 1) * every
+
+
+class InstabilityError(RuntimeError):
+    """The run became unstable; the message says when, what and where."""
+
+
+class Progress:
+    """A bar on a terminal (tqdm), a log line every ``every_s`` seconds otherwise."""
+
+    def __init__(self, duration, enabled=True, every_s=5.0):
+        self.duration = duration
+        self.every_s = every_s
+        self.enabled = enabled
+        self.bar = None
+        self.t_wall0 = time.perf_counter()
+        self.last = self.t_wall0
+        if enabled and sys.stderr.isatty():
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=duration, unit="s sim", bar_format=(
+                "{l_bar}{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}{postfix}]"))
+        self._shown = 0.0
+
+    def update(self, t, dt, iterations, n_particles):
+        if not self.enabled:
+            return
+        now = time.perf_counter()
+        if self.bar is not None:
+            self.bar.update(t - self._shown)
+            self._shown = t
+            self.bar.set_postfix_str(f"dt={dt:.2e} ppe={iterations} n={n_particles}",
+                                     refresh=False)
+        elif now - self.last >= self.every_s:
+            self.last = now
+            elapsed = now - self.t_wall0
+            eta = elapsed * (self.duration - t) / max(t, 1e-12)
+            log.info("t=%.3f/%.3f s  dt=%.2e s  ppe_iterations=%d  particles=%d  eta=%.0f s",
+                     t, self.duration, dt, iterations, n_particles, eta)
+
+    def close(self):
+        if self.bar is not None:
+            self.bar.close()
+
+
+class Simulation:
+    """One scene's run. Holds the particles, the projection step and the clock."""
+
+    def __init__(self, scene, progress=True):
+        self.scene = scene
+        self.particles = from_scene(scene)
+        self.stepper = ProjectionStep(scene, self.particles)
+        self.t = 0.0
+        self.n_steps = 0
+        self.dt_sum = 0.0
+        self.dt_min = math.inf
+        self.wall_time_s = 0.0
+        self.left_domain = []  # ids of particles removed because they left the domain
+        self.progress = progress
+        ts = scene.section("time_step")
+        self.cfl = ts["cfl"]
+        self.force_factor = ts["force_factor"]
+        self.dt_max = ts["dt_max"]
+        self.dt_floor = ts["dt_min"]
+        self.gauges = scene.section("gauges")
+        self.probes = scene.section("probes")
+
+    # --- measurements ---
+    def gauge_values(self):
+        P = self.particles
+        f = P.kind == FLUID
+        eta = diagnostics.surface_elevation(P.x[f], P.z[f], [g["x"] for g in self.gauges],
+                                            self.scene.dx)
+        pp = diagnostics.probe_pressure(P.x[f], P.z[f], P.p[f], [p["x"] for p in self.probes],
+                                        [p["z"] for p in self.probes], self.scene.h)
+        return eta, pp
+
+    def next_dt(self):
+        P = self.particles
+        f = P.kind == FLUID
+        u_max = float(np.sqrt((P.u[f] ** 2 + P.w[f] ** 2).max())) if np.any(f) else 0.0
+        nu_max = self.scene.nu + (float(P.nu_t.max()) if P.n else 0.0)
+        dt = stable_dt(self.scene.h, u_max, self.stepper.a_max, nu_max, self.cfl,
+                       self.force_factor, self.dt_max)
+        return min(dt, self.scene.duration - self.t)
+
+    def _remove_escaped(self):
+        P = self.particles
+        d = self.scene.domain
+        out = (P.kind == FLUID) & ~((P.x >= d["xmin"]) & (P.x <= d["xmax"])
+                                    & (P.z >= d["zmin"]) & (P.z <= d["zmax"]))
+        if np.any(out):
+            self.left_domain.extend(P.ids[out].tolist())
+            keep = ~out
+            P.keep(keep)
+            self.stepper.free = self.stepper.free[keep]
+
+    def _guard(self, dt):
+        P = self.particles
+        bad = ~(np.isfinite(P.x) & np.isfinite(P.z) & np.isfinite(P.u) & np.isfinite(P.w)
+                & np.isfinite(P.p))
+        if np.any(bad):
+            i = int(np.flatnonzero(bad)[0])
+            raise InstabilityError(
+                f"step {self.n_steps}, t={self.t:.4f} s: non-finite state at particle id "
+                f"{int(P.ids[i])} (x={P.x[i]:.3f}, z={P.z[i]:.3f})")
+        s = self.stepper.last_solve
+        if not s.converged:
+            raise InstabilityError(
+                f"step {self.n_steps}, t={self.t:.4f} s: pressure solve did not converge "
+                f"(relative residual {s.residual:.1e} after {s.iterations} iterations)")
+        if dt < self.dt_floor and self.t < self.scene.duration - 1e-12:
+            raise InstabilityError(
+                f"step {self.n_steps}, t={self.t:.4f} s: time step {dt:.1e} s fell below "
+                f"dt_min={self.dt_floor:.1e} s")
+
+    # --- the loop ---
+    def run(self, writer=None):
+        """Advance to the scene's duration, sending snapshots and gauges to ``writer``."""
+        sc = self.scene
+        out_every = float(sc.data["output_interval"])
+        gauge_every = float(sc.data["gauge_interval"])
+        next_out = 0.0
+        next_gauge = 0.0
+        last_out = -1.0
+        bar = Progress(sc.duration, self.progress)
+        t_wall0 = time.perf_counter()
+        eps = 1e-9
+        try:
+            while True:
+                if writer is not None and self.t >= next_gauge - eps:
+                    writer.gauges(self.t, *self.gauge_values())
+                    next_gauge = _next_time(self.t, gauge_every)
+                at_end = self.t >= sc.duration - eps
+                if writer is not None and (self.t >= next_out - eps or
+                                           (at_end and last_out < self.t)):
+                    writer.snapshot(self.t, self.particles)
+                    last_out = self.t
+                    next_out = _next_time(self.t, out_every)
+                if at_end:
+                    break
+                dt = self.next_dt()
+                self._guard(dt)
+                self.stepper.step(dt)
+                self.t += dt
+                self.n_steps += 1
+                self.dt_sum += dt
+                self.dt_min = min(self.dt_min, dt)
+                self._remove_escaped()
+                self._guard(dt)
+                bar.update(self.t, dt, self.stepper.last_solve.iterations, self.particles.n)
+        finally:
+            bar.close()
+            self.wall_time_s = time.perf_counter() - t_wall0
+        return self
+
+    def metadata(self):
+        """What the run did, for the outputs' global attributes."""
+        timers = dict(self.stepper.timers)
+        total = sum(timers.values()) or 1.0
+        return {
+            "n_steps": self.n_steps,
+            "wall_time_s": round(self.wall_time_s, 3),
+            "dt_mean": self.dt_sum / max(self.n_steps, 1),
+            "dt_min": self.dt_min if self.n_steps else 0.0,
+            "physics_terms": " ".join(self.stepper.terms),
+            "stage_time_share": " ".join(f"{k}={v / total:.3f}" for k, v in timers.items()),
+            "particles_left_domain": len(self.left_domain),
+            "wall_guard_corrections": int(self.stepper.wall_hits),
+        }

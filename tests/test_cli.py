@@ -1,0 +1,71 @@
+import subprocess
+import sys
+
+import numpy as np
+import xarray as xr
+import yaml
+
+from isph.cli import main
+
+
+def write_scene(path, scene):
+    path.write_text(yaml.safe_dump(scene))
+    return path
+
+
+def test_run_writes_both_datasets(tmp_path, tank_scene):
+    scene = tank_scene(dx=0.025, width=0.5, depth=0.2, duration=0.05,
+                       gauges=[{"name": "mid", "x": 0.25}],
+                       probes=[{"name": "mid_depth", "x": 0.25, "z": 0.1}])
+    scene["output_interval"] = 0.02
+    scene["gauge_interval"] = 0.01
+    path = write_scene(tmp_path / "tank.yaml", scene)
+    out = tmp_path / "run"
+    assert main(["run", str(path), "--out", str(out), "--quiet"]) == 0
+    p = xr.open_dataset(out / "particles.nc")
+    g = xr.open_dataset(out / "gauges.nc")
+    assert p.attrs["featureType"] == "trajectory" and g.attrs["featureType"] == "timeSeries"
+    assert yaml.safe_load(p.attrs["scene"])["name"] == "tank"
+    for key in ("isph_version", "n_steps", "wall_time_s", "dt_mean", "physics_terms"):
+        assert key in p.attrs
+    # snapshots at t = 0, 0.02, 0.04 and the end
+    assert p.sizes["time"] == 4 and abs(float(p.time[-1]) - 0.05) < 1e-9
+    for name in ("x", "z", "u", "w", "p", "rho", "nu_t"):
+        assert p[name].dims == ("time", "particle") and "units" in p[name].attrs
+    assert list(p.kind.attrs["flag_meanings"].split()) == ["fluid", "wall", "paddle"]
+    assert g.eta.dims == ("gauge", "time") and g.sizes["time"] >= 5
+    # still water 0.2 m deep: the gauge reads the level within dx/4, and the probe at
+    # z = 0.1 m the hydrostatic pressure below the free-surface particles (where P = 0,
+    # at z = 0.2 − dx/2) within 5 %
+    assert abs(float(g.eta.isel(gauge=0, time=0)) - 0.2) < 0.025 / 4
+    ref = 1000 * 9.81 * (0.2 - 0.0125 - 0.1)
+    assert abs(float(g.p.isel(probe=0, time=-1)) / ref - 1) < 0.05
+    assert not list(out.glob("*.part"))
+
+
+def test_bad_scene_exits_2_with_one_line_and_no_outputs(tmp_path, tank_scene):
+    scene = tank_scene()
+    scene["dx"] = -1
+    path = write_scene(tmp_path / "bad.yaml", scene)
+    out = tmp_path / "run"
+    proc = subprocess.run([sys.executable, "-m", "isph", "run", str(path), "--out", str(out)],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert proc.stderr.strip().count("\n") == 0
+    assert "dx: -1 is less than or equal to the minimum of 0" in proc.stderr
+    assert not out.exists() or not any(out.iterdir())
+
+
+def test_failed_run_leaves_no_complete_looking_file(tmp_path, tank_scene, monkeypatch):
+    from isph import cli, simulation
+
+    def boom(self, dt):
+        raise simulation.InstabilityError("step 1, t=0.0 s: forced failure")
+
+    scene = tank_scene(dx=0.05, width=0.5, depth=0.2, duration=0.05)
+    path = write_scene(tmp_path / "tank.yaml", scene)
+    out = tmp_path / "run"
+    monkeypatch.setattr(simulation.ProjectionStep, "step", boom)
+    assert cli.main(["run", str(path), "--out", str(out), "--quiet"]) == 3
+    assert not (out / "particles.nc").exists() and not (out / "gauges.nc").exists()
+    assert not list(out.glob("*.part"))

@@ -1,0 +1,75 @@
+import numpy as np
+import pytest
+
+from isph import scene as scene_mod
+from isph.integrator import ProjectionStep
+from isph.neighbours import find_neighbours
+from isph.particles import FLUID, from_scene
+from isph.pressure_poisson import assemble, laplacian, solve
+
+DX = 0.01
+H = 1.2 * DX
+
+
+def lattice(n=10, jitter=0.0, seed=0):
+    i = np.arange(-n, n + 1)
+    X, Z = np.meshgrid(i * DX, i * DX)
+    x, z = X.ravel().copy(), Z.ravel().copy()
+    if jitter:
+        rng = np.random.default_rng(seed)
+        x += rng.uniform(-jitter, jitter, x.size) * DX
+        z += rng.uniform(-jitter, jitter, x.size) * DX
+    start, index = find_neighbours(x, z, np.ones(x.size, bool), 2 * H)
+    return x, z, start, index
+
+
+def test_laplacian_of_a_quadratic_on_a_lattice():
+    """Eq 14 of P = x² + z² (∇²P = 4) at an interior lattice particle: within 3 %.
+    (With h = 1.2 dx and η² = 0.01 h² the lattice value is 0.981 of the exact one.)"""
+    x, z, start, index = lattice()
+    rho = np.full(x.size, 1000.0)
+    L = laplacian(x, z, x**2 + z**2, rho, start, index, 1000.0 * DX * DX, H)
+    centre = np.argmin(x**2 + z**2)
+    assert L[centre] * 1000.0 == pytest.approx(4.0, rel=0.03)
+    # and a linear field has no Laplacian (exact up to round-off)
+    L1 = laplacian(x, z, 3 * x - 2 * z, rho, start, index, 1000.0 * DX * DX, H)
+    assert abs(L1[centre]) < 1e-9
+
+
+def test_matrix_is_symmetric_and_diagonally_dominant():
+    x, z, start, index = lattice(jitter=0.2)
+    n = x.size
+    rng = np.random.default_rng(2)
+    rho = rng.uniform(990, 1010, n)
+    r = np.hypot(x, z)
+    unknown = r < 0.07  # an inner disc; the ring around it has known pressure
+    p_known = np.where(unknown, 0.0, 100.0)
+    A, b, row = assemble(x, z, rho, p_known, np.zeros(n), unknown, start, index, 0.1, H)
+    diff = abs(A - A.T).max()
+    assert diff <= 1e-12 * abs(A).max()
+    d = A.diagonal()
+    off = np.asarray(abs(A).sum(axis=1)).ravel() - d
+    assert np.all(d >= off - 1e-12 * d)
+    assert np.all(A.indices[A.indptr[0]:A.indptr[1]] == np.sort(A.indices[A.indptr[0]:A.indptr[1]]))
+    # a constant known pressure on the ring with zero source gives that constant inside
+    P, stats = solve(A, b, np.zeros(A.shape[0]), tolerance=1e-10)
+    assert stats.converged
+    np.testing.assert_allclose(P, 100.0, rtol=1e-7)
+
+
+def test_first_solve_in_a_still_tank_is_hydrostatic(tank_scene):
+    """One projection step from rest: P = ρ g (z_s − z) within 2 % away from the surface,
+    z_s the level of the free-surface particles, where the PPE puts P = 0; the fluid
+    stays at rest within 5 % of the gravity impulse g Δt (eq 11 on a lattice gives 0.99
+    of a linear gradient, so 1–2 % is expected)."""
+    sc = scene_mod.from_dict(tank_scene(dx=0.02, shifting={"enabled": False}))
+    P = from_scene(sc)
+    step = ProjectionStep(sc, P)
+    step.step(0.002)
+    fluid = P.kind == FLUID
+    z_s = P.z[fluid & step.free].mean()
+    deep = fluid & (P.z < z_s - 3 * sc.dx)
+    ref = sc.rho0 * abs(sc.gravity) * (z_s - P.z[deep])
+    assert np.abs(P.p[deep] / ref - 1).max() < 0.02
+    interior = deep & (P.x > 3 * sc.dx) & (P.x < 1.0 - 3 * sc.dx)
+    assert np.abs(P.w[interior]).max() < 0.05 * abs(sc.gravity) * 0.002

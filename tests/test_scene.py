@@ -1,0 +1,48 @@
+import pytest
+
+from isph import scene
+
+
+def test_defaults_are_filled(tank_scene):
+    sc = scene.from_dict(tank_scene())
+    assert sc.h == pytest.approx(1.2 * sc.dx)
+    assert sc.rho0 == 1000.0 and sc.nu == 1e-6 and sc.gravity == -9.81
+    assert sc.data["free_surface"]["divergence_threshold"] == 1.5
+
+
+@pytest.mark.parametrize("mutate, message", [
+    (lambda d: d.pop("dx"), "dx: required key is missing"),
+    (lambda d: d.update(dxx=0.1), "dxx: unknown key (did you mean 'dx'?)"),
+    (lambda d: d["domain"].update(xmni=0), "domain.xmni: unknown key (did you mean 'xmin'?)"),
+    (lambda d: d.update(dx=-0.01), "dx: -0.01 is less than or equal to the minimum of 0"),
+    (lambda d: d.update(dx="fine"), "dx: 'fine' is not of type 'number'"),
+    (lambda d: d.update(fluid={"rho0": 0}), "fluid.rho0: 0 is less than or equal to the minimum of 0"),
+    (lambda d: d["fluid_regions"][0].update(box=[0, 0, 1]), "fluid_regions[0].box: [0, 0, 1] is too short"),
+    (lambda d: d["domain"].update(xmax=-1.0), "domain.xmax: must be greater than domain.xmin"),
+    (lambda d: d.update(gauges=[{"name": "g", "x": 99.0}]), "gauges[0].x: 99.0 lies outside the domain"),
+])
+def test_bad_scenes_get_one_line_naming_the_field(tank_scene, mutate, message):
+    d = tank_scene()
+    mutate(d)
+    with pytest.raises(scene.SceneError) as err:
+        scene.from_dict(d)
+    assert str(err.value) == message
+    assert "\n" not in str(err.value)
+
+
+def test_file_errors(tmp_path):
+    with pytest.raises(scene.SceneError, match="no such scene file"):
+        scene.load(tmp_path / "missing.yaml")
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: x\ndx: [0.1\n")
+    with pytest.raises(scene.SceneError, match="YAML syntax error at line 3"):
+        scene.load(bad)
+
+
+def test_shipped_scenes_validate():
+    from pathlib import Path
+
+    for path in sorted(Path(__file__).parents[1].glob("config/**/*.yaml")):
+        if path.name == "config.yaml":
+            continue
+        scene.load(path)
