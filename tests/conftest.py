@@ -25,6 +25,6 @@ def tank(width=1.0, depth=0.3, dx=0.02, duration=0.1, wall_height=0.5, **extra):
     return copy.deepcopy(scene)
 
 
-@pytest.fixture
+@pytest.fixture(scope="session")
 def tank_scene():
     return tank

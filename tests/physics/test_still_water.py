@@ -13,10 +13,8 @@ DEPTH = 0.3
 
 
 @pytest.fixture(scope="module")
-def settled(request):
-    from tests.conftest import tank
-
-    sc = scene_mod.from_dict(tank(width=1.0, depth=DEPTH, dx=0.02, duration=3.0))
+def settled(tank_scene):
+    sc = scene_mod.from_dict(tank_scene(width=1.0, depth=DEPTH, dx=0.02, duration=3.0))
     sim = Simulation(sc, progress=False)
     n_fluid0 = sim.particles.n_fluid
     sim.run()
