@@ -1,0 +1,89 @@
+"""SPH operators of SPEC §1 on a square lattice, where their accuracy is known."""
+
+import numpy as np
+import pytest
+
+from isph import operators
+from isph.neighbours import find_neighbours
+from isph.physics.viscosity import viscous_acceleration
+
+DX = 0.01
+H = 1.2 * DX
+MASS = 1000.0 * DX * DX
+
+
+@pytest.fixture(scope="module")
+def lattice():
+    i = np.arange(-10, 11)
+    X, Z = np.meshgrid(i * DX, i * DX)
+    x, z = X.ravel(), Z.ravel()
+    start, index = find_neighbours(x, z, np.ones(x.size, bool), 2 * H)
+    centre = int(np.argmin(x**2 + z**2))
+    return x, z, start, index, centre
+
+
+def test_divergence_of_a_linear_field(lattice):
+    """u = (3x, −z): ∇·u = 2. Eq 12 and the difference form both give it within 1 %
+    (on a lattice with h = 1.2 dx the first-moment sum is 0.991, hence the 1 %)."""
+    x, z, start, index, c = lattice
+    rho = np.full(x.size, 1000.0)
+    d12 = operators.divergence(x, z, 3 * x, -z, rho, start, index, MASS, H)
+    ddf = operators.divergence_difference(x, z, 3 * x, -z, rho, start, index, MASS, H)
+    assert d12[c] == pytest.approx(2.0, rel=0.01)
+    assert ddf[c] == pytest.approx(2.0, rel=0.01)
+    # a uniform flow has no divergence in the difference form, exactly
+    uni = operators.divergence_difference(x, z, np.full(x.size, 0.7), np.full(x.size, -0.2),
+                                          rho, start, index, MASS, H)
+    assert np.abs(uni).max() < 1e-12
+
+
+def test_pressure_gradient_of_hydrostatic_pressure(lattice):
+    """Eq 11 of P = ρ g (0.1 − z): ∇P/ρ = (0, −g) within 1 % inside the lattice."""
+    x, z, start, index, c = lattice
+    n = x.size
+    rho = np.full(n, 1000.0)
+    p = 1000.0 * 9.81 * (0.1 - z)
+    gx, gz = operators.pressure_gradient(x, z, p, rho, start, index, MASS, H,
+                                         np.ones(n, bool), np.zeros(n, bool), 1000.0,
+                                         np.zeros(n), np.zeros(n))
+    assert abs(gx[c]) < 1e-9
+    assert gz[c] == pytest.approx(-9.81, rel=0.01)
+
+
+def test_renormalised_gradient_is_exact_on_a_cut_support(lattice):
+    """Half a lattice (a free surface at z = 0): the corrected gradient of a linear field
+    is exact on the surface, where eq 11 gives about half of it."""
+    x, z, start, index, _ = lattice
+    keep = z <= 1e-12
+    x, z = x[keep], z[keep]
+    start, index = find_neighbours(x, z, np.ones(x.size, bool), 2 * H)
+    n = x.size
+    p = 1000.0 * 9.81 * (-z)
+    none, zeros = np.zeros(n, bool), np.zeros(n)
+    gx, gz = operators.pressure_gradient(x, z, p, np.full(n, 1000.0), start, index, MASS, H,
+                                         np.ones(n, bool), none, 1000.0, zeros, zeros)
+    top = int(np.flatnonzero((np.abs(z) < 1e-12) & (np.abs(x) < 1e-12))[0])
+    assert gz[top] == pytest.approx(-0.5 * 9.81, rel=0.02)
+    operators.pressure_gradient_renormalised(x, z, p, start, index, DX * DX, H,
+                                             np.ones(n, bool), none, 1000.0, zeros, zeros,
+                                             0.1, none, gx, gz)
+    assert gz[top] == pytest.approx(-9.81, rel=1e-9)
+    assert abs(gx[top]) < 1e-9
+
+
+def test_viscous_term_of_a_parabolic_profile(lattice):
+    """Eq 15 of u = x² (∇²u = 2) with ν = 1e-6: ν∇²u = 2e-6 within 3 %."""
+    x, z, start, index, c = lattice
+    n = x.size
+    ax, az = viscous_acceleration(x, z, x**2, np.zeros(n), np.full(n, 1000.0),
+                                  np.full(n, 1e-6), start, index, MASS, H, np.ones(n, bool))
+    assert ax[c] == pytest.approx(2e-6, rel=0.03)
+    assert abs(az[c]) < 1e-15
+
+
+def test_density_and_position_divergence_inside(lattice):
+    x, z, start, index, c = lattice
+    rho = operators.density(x, z, start, index, MASS, H)
+    assert rho[c] == pytest.approx(1000.0, rel=1e-3)
+    div_r = operators.position_divergence(x, z, start, index, DX * DX, H)
+    assert div_r[c] == pytest.approx(2.0, rel=0.01)
