@@ -11,6 +11,8 @@ import sys
 
 from . import __version__
 
+log = logging.getLogger("isph")
+
 
 def _parser():
     p = argparse.ArgumentParser(prog="isph", description=__doc__.splitlines()[0])
@@ -20,24 +22,37 @@ def _parser():
     run.add_argument("scene", help="scene file (YAML)")
     run.add_argument("--out", required=True, help="output folder")
     run.add_argument("--quiet", action="store_true", help="no progress output")
+    run.add_argument("--resume", action="store_true",
+                     help="continue from the last checkpoint in --out (or start if none)")
+    run.add_argument("--keep-checkpoint", action="store_true",
+                     help="keep the last checkpoint after the run has finished")
     return p
 
 
-def run(scene_path, out_dir, progress=True):
-    """Run a scene file into ``out_dir``; returns the finished `Simulation`."""
-    from .io import RunWriter
+def run(scene_path, out_dir, progress=True, resume=False, keep_checkpoint=False):
+    """Run a scene file into ``out_dir``; returns the finished `Simulation`.
+
+    With ``resume``, continue from the last checkpoint in ``out_dir`` if there is one.
+    """
+    from . import io
     from .scene import load
     from .simulation import Simulation
 
     scene = load(scene_path)
     sim = Simulation(scene, progress=progress)
-    writer = RunWriter(out_dir, scene, sim.particles)
+    ckpt = io.latest_checkpoint(out_dir) if resume else None
+    if ckpt is not None:
+        sim.restore(io.load_state(ckpt))
+        log.info("resuming %s from t=%.4f s (step %d)", scene.name, sim.t, sim.n_steps)
+    elif resume:
+        log.info("no checkpoint in %s: starting from t=0", out_dir)
+    writer = io.RunWriter(out_dir, scene, sim.particles, resume_from=ckpt)
     try:
-        sim.run(writer)
+        sim.run(writer, checkpoint=lambda s: writer.checkpoint(s.state()))
     except BaseException:
         writer.abort()
         raise
-    writer.finish(sim.metadata())
+    writer.finish(sim.metadata(), keep_checkpoint=keep_checkpoint)
     return sim
 
 
@@ -49,7 +64,8 @@ def main(argv=None):
     from .simulation import InstabilityError
 
     try:
-        sim = run(args.scene, args.out, progress=not args.quiet)
+        sim = run(args.scene, args.out, progress=not args.quiet, resume=args.resume,
+                  keep_checkpoint=args.keep_checkpoint)
     except SceneError as exc:
         print(f"isph: error: {exc}", file=sys.stderr)
         return 2

@@ -5,10 +5,16 @@ snapshot is appended as it is taken, so memory does not grow with the run. Both 
 are written under temporary names (``*.nc.part``) and renamed only by `finish`, so a run
 that fails or is killed leaves nothing that looks complete. `open_run` reads a run back
 as xarray datasets.
+
+Checkpoints live in ``DIR/checkpoint/``: each is a folder named by its step number with a
+copy of both partial files (synced first) and ``state.npz`` (the solver state, float64);
+``DIR/checkpoint/LATEST`` names the last complete one and is written last, by an atomic
+rename, so a run killed while checkpointing still has the previous checkpoint.
 """
 
 import os
 import platform
+import shutil
 from pathlib import Path
 
 import netCDF4
@@ -37,19 +43,28 @@ def _flag_attrs(var, names, long_name):
 class RunWriter:
     """Streams one run's particles and gauges to netCDF under temporary names."""
 
-    def __init__(self, out_dir, scene, particles):
+    def __init__(self, out_dir, scene, particles, resume_from=None):
         self.dir = Path(out_dir)
         self.dir.mkdir(parents=True, exist_ok=True)
         self.final = {"particles": self.dir / "particles.nc", "gauges": self.dir / "gauges.nc"}
         self.part = {k: v.with_suffix(".nc.part") for k, v in self.final.items()}
-        for path in list(self.final.values()) + list(self.part.values()):
+        for path in self.final.values():
             if path.exists():
                 path.unlink()
         self.n_total = particles.n_total
         self.scene = scene
-        self._open_particles(particles)
-        self._open_gauges()
-        self.left = set()
+        if resume_from is not None:
+            for key in self.part:
+                shutil.copyfile(Path(resume_from) / f"{key}.nc", self.part[key])
+            self.pds = netCDF4.Dataset(self.part["particles"], "a")
+            self.gds = netCDF4.Dataset(self.part["gauges"], "a")
+            self.n_gauge_samples = self.gds.variables["time"].shape[0]
+        else:
+            for path in self.part.values():
+                if path.exists():
+                    path.unlink()
+            self._open_particles(particles)
+            self._open_gauges()
 
     def _common(self, ds, feature):
         ds.Conventions = "CF-1.10"
@@ -134,7 +149,7 @@ class RunWriter:
         self.gds = ds
         self.n_gauge_samples = 0
 
-    def snapshot(self, t, particles, left_ids=()):
+    def snapshot(self, t, particles):
         """Append one snapshot of all particles at time t (s)."""
         ds = self.pds
         k = ds.variables["time"].shape[0]
@@ -144,7 +159,6 @@ class RunWriter:
             col = np.full(self.n_total, np.nan, np.float32)
             col[ids] = getattr(particles, name)
             ds.variables[name][k, :] = col
-        self.left.update(left_ids)
         status = np.full(self.n_total, LEFT_DOMAIN, np.int8)
         status[ids] = ACTIVE
         ds.variables["status"][k, :] = status
@@ -162,14 +176,40 @@ class RunWriter:
         ds.variables["overtopping_rate"][k] = overtopping_rate
         self.n_gauge_samples += 1
 
-    def finish(self, metadata):
-        """Write the run's metadata, close and give both files their final names."""
+    def checkpoint(self, state):
+        """Save a checkpoint: both partial files as they stand and the solver ``state``."""
+        for ds in (self.pds, self.gds):
+            ds.sync()
+        root = self.dir / "checkpoint"
+        name = f"{int(state['n_steps']):09d}"
+        tmp = root / (name + ".tmp")
+        if tmp.exists():
+            shutil.rmtree(tmp)
+        tmp.mkdir(parents=True)
+        for key in self.part:
+            shutil.copyfile(self.part[key], tmp / f"{key}.nc")
+        np.savez(tmp / "state.npz", **state)
+        final = root / name
+        if final.exists():
+            shutil.rmtree(final)
+        os.replace(tmp, final)
+        (root / "LATEST.tmp").write_text(name + "\n")
+        os.replace(root / "LATEST.tmp", root / "LATEST")
+        for old in root.iterdir():
+            if old.is_dir() and old.name != name:
+                shutil.rmtree(old)
+
+    def finish(self, metadata, keep_checkpoint=False):
+        """Write the run's metadata, close and give both files their final names; the
+        checkpoints are removed unless ``keep_checkpoint``."""
         for ds in (self.pds, self.gds):
             for key, value in metadata.items():
                 ds.setncattr(key, value)
             ds.close()
         for key in self.final:
             os.replace(self.part[key], self.final[key])
+        if not keep_checkpoint and (self.dir / "checkpoint").exists():
+            shutil.rmtree(self.dir / "checkpoint")
 
     def abort(self):
         """Close and remove the temporary files (a failed run leaves no outputs)."""
@@ -181,6 +221,21 @@ class RunWriter:
         for path in self.part.values():
             if path.exists():
                 path.unlink()
+
+
+def latest_checkpoint(out_dir):
+    """The folder of the last complete checkpoint in a run folder, or None."""
+    latest = Path(out_dir) / "checkpoint" / "LATEST"
+    if not latest.exists():
+        return None
+    folder = latest.parent / latest.read_text().strip()
+    return folder if (folder / "state.npz").exists() else None
+
+
+def load_state(folder):
+    """The solver state saved in a checkpoint folder (dict of arrays)."""
+    with np.load(Path(folder) / "state.npz", allow_pickle=False) as data:
+        return {k: data[k] for k in data.files}
 
 
 def open_run(out_dir):

@@ -1,4 +1,5 @@
-"""The time loop: adaptive Δt, schedules for snapshots and gauges, progress and guards.
+"""The time loop: adaptive Δt, schedules for snapshots, gauges and checkpoints, progress
+and guards.
 
 `Simulation(scene).run(writer)` advances the scene to its duration. Snapshots go to the
 writer every ``output_interval`` and gauges, probes every ``gauge_interval`` (the first
@@ -89,6 +90,11 @@ class Simulation:
         self.dt_max = ts["dt_max"]
         self.dt_floor = ts["dt_min"]
         self.gauges = scene.section("gauges")
+        # schedules (part of the state a checkpoint keeps)
+        self.next_out = 0.0
+        self.next_gauge = 0.0
+        self.last_out = -1.0
+        self.next_checkpoint = float(scene.data.get("checkpoint_interval") or 0.0)
         self.probes = scene.section("probes")
 
     # --- measurements ---
@@ -141,30 +147,44 @@ class Simulation:
                 f"dt_min={self.dt_floor:.1e} s")
 
     # --- the loop ---
-    def run(self, writer=None):
-        """Advance to the scene's duration, sending snapshots and gauges to ``writer``."""
+    def run(self, writer=None, checkpoint=None, checkpoint_wall_s=120.0):
+        """Advance to the scene's duration, sending snapshots and gauges to ``writer``.
+
+        ``checkpoint(sim)`` is called every ``checkpoint_interval`` of simulated time if
+        the scene sets one, else every ``checkpoint_wall_s`` seconds of wall time.
+        """
         sc = self.scene
         out_every = float(sc.data["output_interval"])
         gauge_every = float(sc.data["gauge_interval"])
-        next_out = 0.0
-        next_gauge = 0.0
-        last_out = -1.0
+        ckpt_every = sc.data.get("checkpoint_interval")
         bar = Progress(sc.duration, self.progress)
         t_wall0 = time.perf_counter()
+        wall_before = self.wall_time_s
+        last_ckpt_wall = t_wall0
         eps = 1e-9
         try:
             while True:
-                if writer is not None and self.t >= next_gauge - eps:
+                if writer is not None and self.t >= self.next_gauge - eps:
                     writer.gauges(self.t, *self.gauge_values())
-                    next_gauge = _next_time(self.t, gauge_every)
+                    self.next_gauge = _next_time(self.t, gauge_every)
                 at_end = self.t >= sc.duration - eps
-                if writer is not None and (self.t >= next_out - eps or
-                                           (at_end and last_out < self.t)):
+                if writer is not None and (self.t >= self.next_out - eps or
+                                           (at_end and self.last_out < self.t)):
                     writer.snapshot(self.t, self.particles)
-                    last_out = self.t
-                    next_out = _next_time(self.t, out_every)
+                    self.last_out = self.t
+                    self.next_out = _next_time(self.t, out_every)
                 if at_end:
                     break
+                if checkpoint is not None and self.n_steps > 0:
+                    now = time.perf_counter()
+                    due = (self.t >= self.next_checkpoint - eps if ckpt_every
+                           else now - last_ckpt_wall >= checkpoint_wall_s)
+                    if due:
+                        self.wall_time_s = wall_before + now - t_wall0
+                        checkpoint(self)
+                        last_ckpt_wall = time.perf_counter()
+                        if ckpt_every:
+                            self.next_checkpoint = _next_time(self.t, float(ckpt_every))
                 dt = self.next_dt()
                 self._guard(dt)
                 self.stepper.step(dt)
@@ -177,8 +197,52 @@ class Simulation:
                 bar.update(self.t, dt, self.stepper.last_solve.iterations, self.particles.n)
         finally:
             bar.close()
-            self.wall_time_s = time.perf_counter() - t_wall0
+            self.wall_time_s = wall_before + time.perf_counter() - t_wall0
         return self
+
+    # --- restart ---
+    STATE_ARRAYS = ("x", "z", "u", "w", "p", "rho", "nu_t", "kind", "ids", "ppe_wall",
+                    "backing", "nx", "nz")
+
+    def state(self):
+        """Everything needed to continue the run: a dict of numpy arrays and scalars."""
+        P = self.particles
+        st = {f"particles_{k}": getattr(P, k) for k in self.STATE_ARRAYS}
+        st.update(
+            mass=P.mass, n_total=P.n_total, t=self.t, n_steps=self.n_steps,
+            dt_sum=self.dt_sum, dt_min=self.dt_min, wall_time_s=self.wall_time_s,
+            left_domain=np.asarray(self.left_domain, dtype=np.int64),
+            next_out=self.next_out, next_gauge=self.next_gauge, last_out=self.last_out,
+            next_checkpoint=self.next_checkpoint, a_max=self.stepper.a_max,
+            free=self.stepper.free, wall_hits=self.stepper.wall_hits,
+            timer_names=np.array(list(self.stepper.timers), dtype=str),
+            timer_values=np.array(list(self.stepper.timers.values()), dtype=float),
+        )
+        return st
+
+    def restore(self, st):
+        """Continue from a `state` dict (the scene must be the one the state came from)."""
+        P = self.particles
+        for k in self.STATE_ARRAYS:
+            setattr(P, k, np.array(st[f"particles_{k}"]))
+        P.mass = float(st["mass"])
+        P.n_total = int(st["n_total"])
+        self.t = float(st["t"])
+        self.n_steps = int(st["n_steps"])
+        self.dt_sum = float(st["dt_sum"])
+        self.dt_min = float(st["dt_min"])
+        self.wall_time_s = float(st["wall_time_s"])
+        self.left_domain = [int(i) for i in st["left_domain"]]
+        self.next_out = float(st["next_out"])
+        self.next_gauge = float(st["next_gauge"])
+        self.last_out = float(st["last_out"])
+        self.next_checkpoint = float(st["next_checkpoint"])
+        self.stepper.a_max = float(st["a_max"])
+        self.stepper.free = np.array(st["free"], dtype=bool)
+        self.stepper.wall_hits = int(st["wall_hits"])
+        self.stepper.timers.clear()
+        for name, value in zip(st["timer_names"], st["timer_values"]):
+            self.stepper.timers[str(name)] = float(value)
 
     def metadata(self):
         """What the run did, for the outputs' global attributes."""

@@ -21,6 +21,7 @@ properties:
   duration: {type: number, exclusiveMinimum: 0}
   output_interval: {type: number, exclusiveMinimum: 0}
   gauge_interval: {type: number, exclusiveMinimum: 0, default: 0.01}
+  checkpoint_interval: {type: number, exclusiveMinimum: 0}
   fluid:
     type: object
     additionalProperties: false
