@@ -248,3 +248,21 @@ def open_run(out_dir):
     gauges = xr.open_dataset(out_dir / "gauges.nc")
     name = particles.attrs.get("scene_name", out_dir.name)
     return (particles.assign_coords(variant=name), gauges.assign_coords(variant=name))
+
+
+def _with_variant(ds):
+    name = ds.attrs.get("scene_name") or Path(ds.encoding.get("source", "run")).parent.name
+    return ds.expand_dims(variant=[name])
+
+
+def open_gauges(out_dirs, **kwargs):
+    """The gauge records of several runs as one dataset (dask-backed), with the variants
+    (scene names) along a ``variant`` dimension: ``xr.open_mfdataset`` over their
+    ``gauges.nc``. The runs share their time coordinate where their gauge intervals
+    agree, since every run lands exactly on its sampling times."""
+    import xarray as xr
+
+    paths = [Path(d) / "gauges.nc" for d in out_dirs]
+    return xr.open_mfdataset(paths, combine="nested", concat_dim="variant",
+                             preprocess=_with_variant, data_vars="minimal", coords="minimal",
+                             compat="override", join="outer", **kwargs)

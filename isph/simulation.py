@@ -2,8 +2,8 @@
 and guards.
 
 `Simulation(scene).run(writer)` advances the scene to its duration. Snapshots go to the
-writer every ``output_interval`` and gauges, probes every ``gauge_interval`` (the first
-step past each scheduled time, so sample times are the actual step times).
+writer every ``output_interval`` and gauges, probes every ``gauge_interval``; the step
+before each of these times is shortened so that the run lands on it exactly.
 A run that produces NaN, loses particles through the numerical walls or whose time step
 collapses raises `InstabilityError` with a one-line cause.
 """
@@ -95,6 +95,7 @@ class Simulation:
         self.next_gauge = 0.0
         self.last_out = -1.0
         self.next_checkpoint = float(scene.data.get("checkpoint_interval") or 0.0)
+        self.stable_dt_now = self.dt_max
         self.probes = scene.section("probes")
 
     # --- measurements ---
@@ -112,9 +113,8 @@ class Simulation:
         f = P.kind == FLUID
         u_max = float(np.sqrt((P.u[f] ** 2 + P.w[f] ** 2).max())) if np.any(f) else 0.0
         nu_max = self.scene.nu + (float(P.nu_t.max()) if P.n else 0.0)
-        dt = stable_dt(self.scene.h, u_max, self.stepper.a_max, nu_max, self.cfl,
-                       self.force_factor, self.dt_max)
-        return min(dt, self.scene.duration - self.t)
+        return stable_dt(self.scene.h, u_max, self.stepper.a_max, nu_max, self.cfl,
+                         self.force_factor, self.dt_max)
 
     def _remove_escaped(self):
         P = self.particles
@@ -141,7 +141,7 @@ class Simulation:
             raise InstabilityError(
                 f"step {self.n_steps}, t={self.t:.4f} s: pressure solve did not converge "
                 f"(relative residual {s.residual:.1e} after {s.iterations} iterations)")
-        if dt < self.dt_floor and self.t < self.scene.duration - 1e-12:
+        if dt < self.dt_floor and self.stable_dt_now < self.dt_floor:
             raise InstabilityError(
                 f"step {self.n_steps}, t={self.t:.4f} s: time step {dt:.1e} s fell below "
                 f"dt_min={self.dt_floor:.1e} s")
@@ -185,13 +185,19 @@ class Simulation:
                         last_ckpt_wall = time.perf_counter()
                         if ckpt_every:
                             self.next_checkpoint = _next_time(self.t, float(ckpt_every))
-                dt = self.next_dt()
+                dt = self.stable_dt_now = self.next_dt()
+                # land exactly on the next scheduled sample, so that records of different
+                # runs share their time coordinate
+                target = min(self.next_gauge, self.next_out, sc.duration)
+                landing = dt >= target - self.t - eps
+                if landing:
+                    dt = target - self.t
                 self._guard(dt)
                 self.stepper.step(dt)
-                self.t += dt
+                self.t = target if landing else self.t + dt
                 self.n_steps += 1
                 self.dt_sum += dt
-                self.dt_min = min(self.dt_min, dt)
+                self.dt_min = min(self.dt_min, self.stable_dt_now)
                 self._remove_escaped()
                 self._guard(dt)
                 bar.update(self.t, dt, self.stepper.last_solve.iterations, self.particles.n)
@@ -252,7 +258,7 @@ class Simulation:
             "n_steps": self.n_steps,
             "wall_time_s": round(self.wall_time_s, 3),
             "dt_mean": self.dt_sum / max(self.n_steps, 1),
-            "dt_min": self.dt_min if self.n_steps else 0.0,
+            "dt_min": self.dt_min if self.n_steps else 0.0,  # of the stable steps
             "physics_terms": " ".join(self.stepper.terms),
             "stage_time_share": " ".join(f"{k}={v / total:.3f}" for k, v in timers.items()),
             "particles_left_domain": len(self.left_domain),

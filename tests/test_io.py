@@ -37,7 +37,8 @@ def test_round_trip_of_every_variable_and_attribute(tmp_path, tank_scene):
         assert particles[name].encoding["zlib"] and particles[name].dtype == np.float32
         assert particles[name].encoding["chunksizes"] == (1, P.n_total)
     np.testing.assert_array_equal(particles.kind.values[P.ids], P.kind)
-    np.testing.assert_allclose(particles.time.values, [0.0, 0.05, 0.1], atol=1e-12)
+    np.testing.assert_allclose(particles.time.values, [0.0, 0.05, 0.1], atol=1e-15)
+    np.testing.assert_allclose(gauges.time.values, np.arange(11) * 0.01, atol=1e-15)
     meta = sim.metadata()
     for key, value in meta.items():
         assert particles.attrs[key] == value and gauges.attrs[key] == value
@@ -134,3 +135,20 @@ def test_memory_stays_flat_over_a_long_run(tmp_path, tank_scene):
     grow = max(rss[-100:]) - max(rss[100:200])
     assert grow < 20e6, grow
     assert (tmp_path / "run" / "particles.nc").stat().st_size > 0
+
+
+def test_gauges_of_several_runs_open_as_one_dataset(tmp_path, tank_scene):
+    dirs = []
+    for name, depth in (("shallow", 0.15), ("deep", 0.2)):
+        scene = small_tank(tank_scene, duration=0.05)
+        scene["name"] = name
+        scene["fluid_regions"] = [{"box": [0.0, 0.0, 0.5, depth]}]
+        path = tmp_path / f"{name}.yaml"
+        path.write_text(yaml.safe_dump(scene))
+        cli.run(path, tmp_path / name, progress=False)
+        dirs.append(tmp_path / name)
+    ds = io.open_gauges(dirs)
+    assert list(ds.variant.values) == ["shallow", "deep"]
+    assert ds.eta.dims == ("variant", "gauge", "time") and ds.sizes["time"] == 6
+    eta0 = ds.eta.isel(time=0, gauge=0).compute().values
+    np.testing.assert_allclose(eta0, [0.15, 0.2], atol=0.025 / 4)
