@@ -164,13 +164,14 @@ class Simulation:
         eps = 1e-9
         try:
             while True:
-                if writer is not None and self.t >= self.next_gauge - eps:
-                    writer.gauges(self.t, *self.gauge_values())
+                if self.t >= self.next_gauge - eps:
+                    if writer is not None:
+                        writer.gauges(self.t, *self.gauge_values())
                     self.next_gauge = _next_time(self.t, gauge_every)
                 at_end = self.t >= sc.duration - eps
-                if writer is not None and (self.t >= self.next_out - eps or
-                                           (at_end and self.last_out < self.t)):
-                    writer.snapshot(self.t, self.particles)
+                if self.t >= self.next_out - eps or (at_end and self.last_out < self.t):
+                    if writer is not None:
+                        writer.snapshot(self.t, self.particles)
                     self.last_out = self.t
                     self.next_out = _next_time(self.t, out_every)
                 if at_end:
