@@ -14,14 +14,15 @@ from numba import njit, prange
 
 
 @njit(cache=True, parallel=True)
-def back_layer_pressure(p, x, z, backing, rho0, gx, gz, ax, az):
-    """Set p in place for every particle with ``backing[d] >= 0`` (Pa)."""
+def back_layer_pressure(p, x, z, backing, rho0, gax, gaz):
+    """Set p in place for every particle with ``backing[d] >= 0`` (Pa); (gax, gaz) per
+    particle is g − a_wall (m/s²)."""
     n = p.shape[0]
     for d in prange(n):
         wi = backing[d]
         if wi < 0:
             continue
-        p[d] = p[wi] + rho0 * ((gx - ax) * (x[d] - x[wi]) + (gz - az) * (z[d] - z[wi]))
+        p[d] = max(0.0, p[wi] + rho0 * (gax[d] * (x[d] - x[wi]) + gaz[d] * (z[d] - z[wi])))
 
 
 @njit(cache=True, parallel=True)

@@ -101,7 +101,10 @@ class ProjectionStep:
         rho_eff[~fluid] = self.rho0
         return rho_eff
 
-    def step(self, dt):
+    def step(self, dt, moving=None):
+        """Advance by dt (s). ``moving`` = (mask, displacement, velocity, acceleration)
+        moves the flagged wall particles (the paddle) rigidly in x over the step (m, m/s,
+        m/s² at the end of the step)."""
         P = self.particles
         T = self.timers
         fluid = P.kind == FLUID
@@ -125,6 +128,12 @@ class ProjectionStep:
             ws += dt * az
         xs = P.x + dt * np.where(fluid, us, 0.0)
         zs = P.z + dt * np.where(fluid, ws, 0.0)
+        gax = np.zeros(P.n)
+        gaz = np.full(P.n, self.g)
+        if moving is not None:
+            mover, disp, u_mover, a_mover = moving
+            xs[mover] += disp
+            gax[mover] = -a_mover
         T.add("prediction", time.perf_counter() - t0)
 
         # --- neighbours and density at r* ---
@@ -158,8 +167,6 @@ class ProjectionStep:
         back = P.backing >= 0
         extrap = np.zeros(P.n, bool)
         extrap[back] = unknown[P.backing[back]]
-        gax = np.zeros(P.n)
-        gaz = np.full(P.n, self.g)
         p_known = np.where(unknown, P.p, 0.0)
         A, b, row = pressure_poisson.assemble(xs, zs, rho_eff, p_known, source, unknown,
                                               start, index, self.mass, self.h, extrap,
@@ -178,8 +185,7 @@ class ProjectionStep:
         p_new[unknown] = sol
         # back layers: the pressure of their front particle plus the hydrostatic
         # difference (what the outputs show; the sums above extrapolate per pair)
-        boundaries.back_layer_pressure(p_new, xs, zs, P.backing, self.rho0, 0.0, self.g,
-                                       0.0, 0.0)
+        boundaries.back_layer_pressure(p_new, xs, zs, P.backing, self.rho0, gax, gaz)
         gx, gz = operators.pressure_gradient(xs, zs, p_new, rho_eff, start, index,
                                              self.mass, self.h, fluid, extrap, self.rho0,
                                              gax, gaz)
@@ -191,6 +197,9 @@ class ProjectionStep:
         w_new = np.where(fluid, ws - dt * gz, P.w)
         x_new = P.x + 0.5 * dt * (P.u + u_new)
         z_new = P.z + 0.5 * dt * (P.w + w_new)
+        if moving is not None:
+            x_new[mover] = xs[mover]
+            u_new[mover] = u_mover
         acc = np.hypot(u_new - P.u, w_new - P.w)[fluid] / dt
         self.a_max = float(acc.max()) if acc.size else 0.0
         T.add("correction", time.perf_counter() - t0)
@@ -206,7 +215,7 @@ class ProjectionStep:
 
         t0 = time.perf_counter()
         self.wall_hits += boundaries.no_penetration(
-            x_new, z_new, u_new, w_new, fluid, P.ppe_wall, P.nx, P.nz, P.u, P.w, start, index,
+            x_new, z_new, u_new, w_new, fluid, P.ppe_wall, P.nx, P.nz, u_new, w_new, start, index,
             0.5 * self.dx)
         T.add("correction", time.perf_counter() - t0)
 

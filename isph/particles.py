@@ -112,28 +112,65 @@ def hydrostatic_pressure(x, z, fluid_x, fluid_z, dx, rho0, g, reach=4):
     return np.where(np.isfinite(ztop) & (p > 0.0), p, 0.0)
 
 
+def paddle_column(scene, fluid_x, fluid_z):
+    """Particles of a piston paddle: ``wall_layers`` columns behind the face at the
+    paddle's x, from the bed to well above the water. Returns (x, z, front, backing
+    within the paddle, z_bed, still-water level) or None without a paddle."""
+    from .geometry import wall_layers
+
+    pad = scene.section("paddle")
+    if not pad:
+        return None
+    dx = scene.dx
+    xp = float(pad["x"])
+    face = (fluid_x >= xp) & (fluid_x < xp + dx)
+    if not np.any(face):
+        raise ValueError("paddle.x: no fluid in front of the paddle")
+    z_bed = fluid_z[face].min() - 0.5 * dx
+    swl = fluid_z[face].max() + 0.5 * dx
+    top = min(scene.domain["zmax"], swl + 3.0 * float(pad["height"]) + 3 * dx)
+    zs = np.arange(z_bed + 0.5 * dx, top, dx)
+    n_layers = wall_layers(dx, scene.h)
+    x = np.concatenate([np.full(zs.size, xp - (i + 0.5) * dx) for i in range(n_layers)])
+    z = np.tile(zs, n_layers)
+    front = np.arange(x.size) < zs.size
+    backing = np.where(front, -1, np.arange(x.size) % zs.size)
+    return x, z, front, backing, z_bed, swl
+
+
 def from_scene(scene):
-    """The initial particles of a scene: walls (front layer, then back layers), fluid at
-    rest with hydrostatic pressure. Paddle particles are added by the paddle module."""
+    """The initial particles of a scene: walls (front layer, then back layers), the
+    paddle if the scene has one, fluid at rest with hydrostatic pressure."""
     from . import geometry
 
     geo = geometry.build(scene)
+    fx, fz = geo["fluid_x"], geo["fluid_z"]
     nw = geo["wall_x"].shape[0]
-    nf = geo["fluid_x"].shape[0]
-    x = np.concatenate([geo["wall_x"], geo["fluid_x"]])
-    z = np.concatenate([geo["wall_z"], geo["fluid_z"]])
-    n = nw + nf
-    kind = np.concatenate([np.full(nw, WALL, np.int8), np.full(nf, FLUID, np.int8)])
-    ppe_wall = np.concatenate([geo["wall_front"], np.zeros(nf, bool)])
-    backing = np.concatenate([geo["wall_backing"], np.full(nf, -1, np.int64)])
-    p = hydrostatic_pressure(x, z, geo["fluid_x"], geo["fluid_z"], scene.dx, scene.rho0,
-                             scene.gravity)
+    col = paddle_column(scene, fx, fz)
+    if col is not None:
+        behind = fx < float(scene.section("paddle")["x"])
+        fx, fz = fx[~behind], fz[~behind]
+        px, pz, pfront, pback, _, _ = col
+        pback = np.where(pback >= 0, pback + nw, -1)
+    else:
+        px = pz = np.zeros(0)
+        pfront = np.zeros(0, bool)
+        pback = np.zeros(0, np.int64)
+    npd, nf = px.shape[0], fx.shape[0]
+    x = np.concatenate([geo["wall_x"], px, fx])
+    z = np.concatenate([geo["wall_z"], pz, fz])
+    n = nw + npd + nf
+    kind = np.concatenate([np.full(nw, WALL, np.int8), np.full(npd, PADDLE, np.int8),
+                           np.full(nf, FLUID, np.int8)])
+    ppe_wall = np.concatenate([geo["wall_front"], pfront, np.zeros(nf, bool)])
+    backing = np.concatenate([geo["wall_backing"], pback, np.full(nf, -1, np.int64)])
+    p = hydrostatic_pressure(x, z, fx, fz, scene.dx, scene.rho0, scene.gravity)
     back = backing >= 0
     p[back] = p[backing[back]] + scene.rho0 * abs(scene.gravity) * (z[backing[back]] - z[back])
+    nx = np.concatenate([geo["wall_nx"], np.ones(npd), np.zeros(nf)])
+    nz = np.concatenate([geo["wall_nz"], np.zeros(npd), np.zeros(nf)])
     return Particles(
         x=x, z=z, u=np.zeros(n), w=np.zeros(n), p=p, rho=np.full(n, scene.rho0),
         nu_t=np.zeros(n), kind=kind, ids=np.arange(n, dtype=np.int64), ppe_wall=ppe_wall,
-        backing=backing, nx=np.concatenate([geo["wall_nx"], np.zeros(nf)]),
-        nz=np.concatenate([geo["wall_nz"], np.zeros(nf)]),
-        mass=lattice_mass(scene.rho0, scene.dx, scene.h),
+        backing=backing, nx=nx, nz=nz, mass=lattice_mass(scene.rho0, scene.dx, scene.h),
     )

@@ -17,7 +17,8 @@ import numpy as np
 
 from . import diagnostics
 from .integrator import ProjectionStep
-from .particles import FLUID, from_scene
+from .paddle import Paddle
+from .particles import FLUID, PADDLE, from_scene, paddle_column
 from .timestep import stable_dt
 
 log = logging.getLogger("isph")
@@ -96,6 +97,15 @@ class Simulation:
         self.last_out = -1.0
         self.next_checkpoint = float(scene.data.get("checkpoint_interval") or 0.0)
         self.stable_dt_now = self.dt_max
+        self.paddle = None
+        pad = scene.section("paddle")
+        if pad:
+            P = self.particles
+            f = P.kind == FLUID
+            _, _, _, _, _, self.still_water_level = paddle_column(scene, P.x[f], P.z[f])
+            self.paddle = Paddle(pad["x"], pad["height"], pad["period"], pad["depth"],
+                                 stroke=pad.get("stroke"), ramp_periods=pad["ramp_periods"],
+                                 absorbing=pad["absorbing"], g=scene.gravity)
         self.probes = scene.section("probes")
 
     # --- measurements ---
@@ -115,6 +125,24 @@ class Simulation:
         nu_max = self.scene.nu + (float(P.nu_t.max()) if P.n else 0.0)
         return stable_dt(self.scene.h, u_max, self.stepper.a_max, nu_max, self.cfl,
                          self.force_factor, self.dt_max)
+
+    def paddle_face_eta(self):
+        """η (m, from the still-water level) just in front of the paddle face."""
+        P = self.particles
+        f = P.kind == FLUID
+        dx = self.scene.dx
+        xg = self.paddle.x + 1.5 * dx
+        z = diagnostics.surface_elevation(P.x[f], P.z[f], [xg], dx)[0]
+        return z - self.still_water_level
+
+    def _move_paddle(self, dt):
+        if self.paddle is None:
+            return None
+        eta = self.paddle_face_eta() if self.paddle.absorbing else None
+        disp, u_new, a = self.paddle.advance(self.t, dt, eta)
+        # the mask is of the particles as they stand (fluid removal keeps paddle order)
+        mask = self.particles.kind == PADDLE
+        return mask, disp, u_new, a
 
     def _remove_escaped(self):
         P = self.particles
@@ -194,7 +222,7 @@ class Simulation:
                 if landing:
                     dt = target - self.t
                 self._guard(dt)
-                self.stepper.step(dt)
+                self.stepper.step(dt, self._move_paddle(dt))
                 self.t = target if landing else self.t + dt
                 self.n_steps += 1
                 self.dt_sum += dt
@@ -225,6 +253,8 @@ class Simulation:
             timer_names=np.array(list(self.stepper.timers), dtype=str),
             timer_values=np.array(list(self.stepper.timers.values()), dtype=float),
         )
+        if self.paddle is not None:
+            st.update(paddle_x=self.paddle.x, paddle_u=self.paddle.u)
         return st
 
     def restore(self, st):
@@ -250,6 +280,9 @@ class Simulation:
         self.stepper.timers.clear()
         for name, value in zip(st["timer_names"], st["timer_values"]):
             self.stepper.timers[str(name)] = float(value)
+        if self.paddle is not None:
+            self.paddle.x = float(st["paddle_x"])
+            self.paddle.u = float(st["paddle_u"])
 
     def metadata(self):
         """What the run did, for the outputs' global attributes."""

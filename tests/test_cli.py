@@ -59,7 +59,7 @@ def test_bad_scene_exits_2_with_one_line_and_no_outputs(tmp_path, tank_scene):
 def test_failed_run_leaves_no_complete_looking_file(tmp_path, tank_scene, monkeypatch):
     from isph import cli, simulation
 
-    def boom(self, dt):
+    def boom(self, dt, moving=None):
         raise simulation.InstabilityError("step 1, t=0.0 s: forced failure")
 
     scene = tank_scene(dx=0.05, width=0.5, depth=0.2, duration=0.05)
