@@ -7,8 +7,8 @@ Wavemaker theory for a piston in depth d (SPEC §2):
 S the full stroke (m). The paddle velocity is U(t) = r(t) (S ω / 2) cos(ω t) with the ramp
 r(t) = ½ (1 − cos(π t / T_r)) over the first ``ramp_periods`` periods (1 after), so the
 paddle starts from rest, and the position X(t) = ∫ U dt is exact (closed form below). The
-generated wave at the paddle face is η₀(t) = r(t) (H/2) sin(ω t), in phase with the paddle
-displacement in linear theory.
+progressive wave generated at the paddle face is η₀(t) = r(t) (H/2) cos(ω t): in phase
+with the paddle velocity (Dean & Dalrymple; in shallow water η = (d/c) U).
 
 Absorption (Hayashi et al.; Schäffer & Klopman): the paddle velocity is corrected with the
 estimate of the reflected wave,
@@ -117,7 +117,7 @@ class Paddle:
     def target_eta(self, t):
         """η₀(t) at the paddle face that the target motion generates, m."""
         r, _ = self._r(t)
-        return r * 0.5 * self.height * math.sin(self.omega * t)
+        return r * 0.5 * self.height * math.cos(self.omega * t)
 
     # --- one step of the paddle ---
     def advance(self, t, dt, eta_measured=None):
