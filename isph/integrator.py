@@ -4,11 +4,14 @@
     pressure     ∇·(∇P/ρ*) = S at r*, P = 0 on the free surface               (eq 9, 14)
     correction   u_{t+1} = u* − Δt ∇P/ρ*                                       (eq 7, 11)
     position     r_{t+1} = r_t + ½ Δt (u_t + u_{t+1})                         (eq 8)
-    shifting     r_{t+1} += δr (optional)
+    shifting     r_{t+1} += δr (optional), then the no-penetration guard
 
-Wall particles are fixed and carry zero velocity. Their front layer is in the pressure
-solve wherever it touches fluid; the back layers get `boundaries.back_layer_pressure`.
-In every sum over neighbours a wall particle counts with the reference density ρ0.
+Wall particles are fixed (the paddle's move rigidly, `step(moving=…)`). The wall layer
+that faces the fluid is in the pressure solve wherever it touches fluid; the layers
+behind it extrapolate hydrostatically from each particle that sums over them
+(`pressure_poisson.assemble`). In every sum a wall particle counts with the reference
+density ρ0. On free-surface particles the pressure gradient is the renormalised one.
+The README's "The method" lists these choices and why.
 """
 
 import time

@@ -216,11 +216,14 @@ class Simulation:
                             self.next_checkpoint = _next_time(self.t, float(ckpt_every))
                 dt = self.stable_dt_now = self.next_dt()
                 # land exactly on the next scheduled sample, so that records of different
-                # runs share their time coordinate
+                # runs share their time coordinate: the steps up to it are made equal
+                # (never a sliver of a step: the density term of the PPE source scales as
+                # 1/Δt², and a tiny step would turn a density error into a violent kick)
                 target = min(self.next_gauge, self.next_out, sc.duration)
-                landing = dt >= target - self.t - eps
-                if landing:
-                    dt = target - self.t
+                remaining = target - self.t
+                n_left = max(1, math.ceil(remaining / dt - 1e-9))
+                dt = remaining / n_left
+                landing = n_left == 1
                 self._guard(dt)
                 self.stepper.step(dt, self._move_paddle(dt))
                 self.t = target if landing else self.t + dt
