@@ -91,10 +91,3 @@ def build(scene):
         "fluid_x": X[fluid], "fluid_z": Z[fluid],
     }
 
-
-def inside_any(px, pz, polygons):
-    """True where a point lies inside any of the polygons."""
-    out = np.zeros(np.shape(px), dtype=bool)
-    for poly in polygons:
-        out |= points_in_polygon(px, pz, poly)
-    return out

@@ -55,10 +55,6 @@ class Particles:
         return self.x.shape[0]
 
     @property
-    def fluid(self):
-        return self.kind == FLUID
-
-    @property
     def n_fluid(self):
         return int(np.count_nonzero(self.kind == FLUID))
 
@@ -69,11 +65,6 @@ class Particles:
         for name in ("x", "z", "u", "w", "p", "rho", "nu_t", "kind", "ids", "ppe_wall", "backing",
                      "nx", "nz"):
             setattr(self, name, getattr(self, name)[mask])
-
-    def copy(self):
-        out = Particles(**{k: (v.copy() if isinstance(v, np.ndarray) else v)
-                           for k, v in self.__dict__.items()})
-        return out
 
 
 def lattice_mass(rho0, dx, h):
