@@ -8,15 +8,17 @@
 """
 
 import numpy as np
+from numba import njit
 
-from .kernels import SUPPORT
+from .kernels import SUPPORT, w
 
 
-def _cubic(r, h):
-    q = r / h
-    s = 10.0 / (7.0 * np.pi * h * h)
-    return np.where(q < 1, s * (1 - 1.5 * q**2 + 0.75 * q**3),
-                    np.where(q < 2, s * 0.25 * (2 - q) ** 3, 0.0))
+@njit(cache=True)
+def _kernel_weights(r, h):
+    out = np.empty(r.shape[0])
+    for i in range(r.shape[0]):
+        out[i] = w(r[i], h)
+    return out
 
 
 def surface_elevation(x, z, gauge_x, dx):
@@ -36,7 +38,7 @@ def probe_pressure(x, z, p, px, pz, h):
         r = np.hypot(x - xp, z - zp)
         near = r < SUPPORT * h
         if np.any(near):
-            wgt = _cubic(r[near], h)
+            wgt = _kernel_weights(r[near], h)
             s = wgt.sum()
             if s > 0:
                 out[i] = float((wgt * p[near]).sum() / s)
