@@ -2,8 +2,8 @@
 and guards.
 
 `Simulation(scene).run(writer)` advances the scene to its duration. Snapshots go to the
-writer every ``output_interval`` and gauges, probes every ``gauge_interval``; the step
-before each of these times is shortened so that the run lands on it exactly.
+writer every ``output_interval`` and gauges, probes every ``gauge_interval``; the steps
+up to each of these times are made equal so that the run lands on it exactly.
 A run that produces NaN, loses particles through the numerical walls or whose time step
 collapses raises `InstabilityError` with a one-line cause.
 """
