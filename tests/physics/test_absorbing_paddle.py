@@ -1,0 +1,59 @@
+"""Active absorption: in a flume closed by a vertical wall, the absorbing paddle keeps the
+wave envelope steady once the reflection has come back; the same flume with a plain
+(reflecting) paddle does not: the waves re-reflected by the paddle pile up.
+
+Flume 2.5 m long (two wavelengths, so that re-reflected waves add in phase), d = 0.2 m,
+T = 1 s, H = 0.04 m, dx = 0.02 m, 20 s. The wave needs about 4 s for a round trip."""
+
+import numpy as np
+import pytest
+
+from isph import scene as scene_mod
+from isph.simulation import Simulation
+
+LENGTH, DX = 2.5, 0.02
+
+
+def closed_flume(absorbing):
+    t = 3 * DX
+    return scene_mod.from_dict({
+        "name": "closed_flume", "dx": DX, "duration": 20.0, "output_interval": 5.0,
+        "gauge_interval": 0.02,
+        "domain": {"xmin": -0.2, "xmax": LENGTH + t, "zmin": -t, "zmax": 0.5},
+        "fluid_regions": [{"box": [0.0, 0.0, LENGTH, 0.2]}],
+        "solids": [{"polygon": [[-0.2, -t], [LENGTH + t, -t], [LENGTH + t, 0.45],
+                                [LENGTH, 0.45], [LENGTH, 0.0], [-0.2, 0.0]]}],
+        "paddle": {"x": 0.0, "height": 0.04, "period": 1.0, "depth": 0.2,
+                   "ramp_periods": 2, "absorbing": absorbing},
+        "gauges": [{"name": "a", "x": 0.3 * LENGTH}],
+    })
+
+
+def envelopes(absorbing):
+    """Crest-to-trough range at the gauge in the 4-s windows from 8, 12 and 16 s."""
+    sim = Simulation(closed_flume(absorbing), progress=False)
+    rows = []
+
+    class Gauges:
+        def snapshot(self, t, particles):
+            pass
+
+        def gauges(self, t, eta, probe_p):
+            rows.append((t, eta[0]))
+
+    sim.run(Gauges())
+    r = np.array(rows)
+    out = []
+    for start in (8.0, 12.0, 16.0):
+        m = (r[:, 0] >= start) & (r[:, 0] < start + 4.0)
+        out.append(r[m, 1].max() - r[m, 1].min())
+    return np.array(out)
+
+
+@pytest.mark.slow
+def test_absorbing_paddle_keeps_the_envelope_steady():
+    steady = envelopes(absorbing=True)
+    piling = envelopes(absorbing=False)
+    assert steady.max() / steady.min() < 1.25, steady
+    assert piling[-1] / piling[0] > 1.3, piling
+    assert piling[-1] > 1.5 * steady[-1]
