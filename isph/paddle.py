@@ -89,11 +89,6 @@ class Paddle:
         r, _ = self._r(t)
         return r * 0.5 * self.stroke * self.omega * math.cos(self.omega * t)
 
-    def target_acceleration(self, t):
-        r, dr = self._r(t)
-        amp = 0.5 * self.stroke * self.omega
-        return amp * (dr * math.cos(self.omega * t) - r * self.omega * math.sin(self.omega * t))
-
     def target_position(self, t):
         """X(t) = x0 + ∫₀ᵗ U_target dt', in closed form, m."""
         amp = 0.5 * self.stroke

@@ -92,6 +92,8 @@ def _fill(x, z, rho, p_known, source, row, start, index, mass, h, offset, indice
         diag = 0.0
         b_rhs = -source[a]
         placed = False
+        mx = 0.0  # Σ_b k_ab (r_a − r_b), for the air part of the support below
+        mz = 0.0
         for k in range(start[a], start[a + 1]):
             b = index[k]
             if not placed and b > a:
@@ -100,6 +102,8 @@ def _fill(x, z, rho, p_known, source, row, start, index, mass, h, offset, indice
                 pos += 1
                 placed = True
             kab = _k(x[a] - x[b], z[a] - z[b], rho[a], rho[b], mass, h, eta2)
+            mx += kab * (x[a] - x[b])
+            mz += kab * (z[a] - z[b])
             rb = row[b]
             if extrap[b]:
                 # P_b = max(0, P_a + Δ), Δ = ρ0 (g − a_b)·(r_b − r_a); the branch is taken
@@ -126,13 +130,6 @@ def _fill(x, z, rho, p_known, source, row, start, index, mass, h, offset, indice
             # the part of the kernel support in the air: its neighbours take the
             # hydrostatic extrapolation P_a + ρ0 g·(r_b − r_a), and for a full support
             # Σ_b k_ab (r_b − r_a) = 0, so the missing sum is −Σ_present k_ab (r_b − r_a)
-            mx = 0.0
-            mz = 0.0
-            for k in range(start[a], start[a + 1]):
-                b = index[k]
-                kk = _k(x[a] - x[b], z[a] - z[b], rho[a], rho[b], mass, h, eta2)
-                mx += kk * (x[a] - x[b])
-                mz += kk * (z[a] - z[b])
             b_rhs += rho0 * (gx_air * mx + gz_air * mz)
         data[diag_pos] = diag
         rhs[ra] = b_rhs

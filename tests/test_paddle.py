@@ -1,6 +1,7 @@
 """Piston paddle: wavemaker theory and the prescribed motion of the paddle particles."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -37,16 +38,15 @@ def test_position_is_the_integral_of_the_velocity():
     assert late.max() - late.min() == pytest.approx(p.stroke, rel=1e-4)
 
 
-def flume(tank_scene, absorbing=False, duration=0.3, dx=0.02):
-    d = scene_mod.load(__import__("pathlib").Path(__file__).parents[1] /
-                       "config/scenes/flume.yaml").data
+def flume(absorbing=False, duration=0.3, dx=0.02):
+    d = scene_mod.load(Path(__file__).parents[1] / "config" / "scenes" / "flume.yaml").data
     d.update(dx=dx, duration=duration)
     d["paddle"]["absorbing"] = absorbing
     return scene_mod.from_dict(d)
 
 
-def test_paddle_particles_follow_the_prescribed_motion(tank_scene):
-    sc = flume(tank_scene)
+def test_paddle_particles_follow_the_prescribed_motion():
+    sc = flume()
     sim = Simulation(sc, progress=False)
     P = sim.particles
     pad = P.kind == PADDLE
