@@ -6,7 +6,9 @@
 
 W has units 1/m²; ``dw_dr`` is ∂W/∂r in 1/m³. The gradient with respect to particle a
 of W(|r_a − r_b|) is ``dw_dr(r) * (r_a − r_b) / r``.
-All functions are numba-compiled scalars so that the pair loops can inline them.
+All functions are numba-compiled scalars so that the pair loops can inline them. The pair
+loops take r as ``math.sqrt(rx * rx + rz * rz)``, not ``math.hypot``: hypot guards against
+overflow that particle distances never reach and made the density sum 2.7× slower.
 """
 
 import math

@@ -2,9 +2,17 @@
 
 Particles are binned into square cells of side ``radius``; each particle's neighbours are
 looked for in its own and the eight adjacent cells. The result is a CSR list:
-the neighbours of particle a are ``index[start[a]:start[a + 1]]`` (a itself excluded),
-sorted by particle index, so the list is symmetric and deterministic.
+the neighbours of particle a are ``index[start[a]:start[a + 1]]`` (a itself excluded).
+The lists are symmetric (b is in a's list exactly when a is in b's) and deterministic:
+each is in the order the cells are visited (rows of cells bottom to top, each row's three
+cells left to right, each cell's members by index), not sorted by index; sorting them
+cost a third of the search.
 Only particles flagged ``active`` take part; inactive ones have no neighbours.
+
+One pass over the candidates: the members of a particle's 3 × 3 block of cells bound its
+list, so the pairs go into a buffer at those offsets and are then packed. The cells of a
+row of the block are consecutive in the cell numbering, so each row is one run of the
+binned particles, whose coordinates are gathered in bin order for contiguous reads.
 """
 
 import numpy as np
@@ -41,7 +49,7 @@ def _bin(x, z, active, radius):
         count[c + 1] += count[c]
     order = np.empty(count[nx * nz], np.int64)
     fill = count[:-1].copy()
-    for i in range(n):  # ascending i, so each cell's members are sorted
+    for i in range(n):  # ascending i, so each cell's members are in index order
         c = cell[i]
         if c >= 0:
             order[fill[c]] = i
@@ -50,8 +58,31 @@ def _bin(x, z, active, radius):
 
 
 @njit(cache=True, parallel=True)
-def _pairs(x, z, cell, cell_start, order, nx, nz, radius, start, index, fill):
+def _pairs(x, z, cell, cell_start, order, nx, nz, radius):
     n = x.shape[0]
+    m = order.shape[0]
+    xc = np.empty(m)
+    zc = np.empty(m)
+    for s in prange(m):
+        xc[s] = x[order[s]]
+        zc[s] = z[order[s]]
+    bound = np.zeros(n + 1, np.int64)  # members of each particle's 3 x 3 block
+    for a in prange(n):
+        c = cell[a]
+        if c < 0:
+            continue
+        cx = c % nx
+        cz = c // nx
+        lo = max(cx - 1, 0)
+        hi = min(cx + 1, nx - 1)
+        t = 0
+        for jz in range(max(cz - 1, 0), min(cz + 1, nz - 1) + 1):
+            t += cell_start[jz * nx + hi + 1] - cell_start[jz * nx + lo]
+        bound[a + 1] = t
+    for a in range(n):
+        bound[a + 1] += bound[a]
+    buf = np.empty(bound[n], np.int64)
+    count = np.zeros(n + 1, np.int64)
     r2max = radius * radius
     for a in prange(n):
         c = cell[a]
@@ -59,38 +90,30 @@ def _pairs(x, z, cell, cell_start, order, nx, nz, radius, start, index, fill):
             continue
         cx = c % nx
         cz = c // nx
-        k = 0
-        for dz in range(-1, 2):
-            jz = cz + dz
-            if jz < 0 or jz >= nz:
-                continue
-            for dxc in range(-1, 2):
-                jx = cx + dxc
-                if jx < 0 or jx >= nx:
-                    continue
-                cc = jz * nx + jx
-                for s in range(cell_start[cc], cell_start[cc + 1]):
+        lo = max(cx - 1, 0)
+        hi = min(cx + 1, nx - 1)
+        xa = x[a]
+        za = z[a]
+        k = bound[a]
+        for jz in range(max(cz - 1, 0), min(cz + 1, nz - 1) + 1):
+            for s in range(cell_start[jz * nx + lo], cell_start[jz * nx + hi + 1]):
+                ddx = xa - xc[s]
+                ddz = za - zc[s]
+                if ddx * ddx + ddz * ddz < r2max:
                     b = order[s]
-                    if b == a:
-                        continue
-                    ddx = x[a] - x[b]
-                    ddz = z[a] - z[b]
-                    if ddx * ddx + ddz * ddz < r2max:
-                        if fill:
-                            index[start[a] + k] = b
+                    if b != a:
+                        buf[k] = b
                         k += 1
-        if not fill:
-            start[a + 1] = k
-        else:
-            # insertion sort: a handful of entries, keeps lists ordered by index
-            lo = start[a]
-            for i in range(lo + 1, lo + k):
-                v = index[i]
-                j = i - 1
-                while j >= lo and index[j] > v:
-                    index[j + 1] = index[j]
-                    j -= 1
-                index[j + 1] = v
+        count[a + 1] = k - bound[a]
+    for a in range(n):
+        count[a + 1] += count[a]
+    index = np.empty(count[n], np.int64)
+    for a in prange(n):
+        o = bound[a]
+        s0 = count[a]
+        for i in range(count[a + 1] - s0):
+            index[s0 + i] = buf[o + i]
+    return count, index
 
 
 def find_neighbours(x, z, active, radius):
@@ -102,11 +125,4 @@ def find_neighbours(x, z, active, radius):
     z = np.ascontiguousarray(z, dtype=np.float64)
     active = np.ascontiguousarray(active, dtype=np.bool_)
     cell, cell_start, order, nx, nz = _bin(x, z, active, radius)
-    n = x.shape[0]
-    start = np.zeros(n + 1, np.int64)
-    dummy = np.empty(0, np.int64)
-    _pairs(x, z, cell, cell_start, order, nx, nz, radius, start, dummy, False)
-    np.cumsum(start, out=start)
-    index = np.empty(start[-1], np.int64)
-    _pairs(x, z, cell, cell_start, order, nx, nz, radius, start, index, True)
-    return start, index
+    return _pairs(x, z, cell, cell_start, order, nx, nz, radius)

@@ -29,7 +29,9 @@ def density(x, z, start, index, mass, h):
         s = w0
         for k in range(start[a], start[a + 1]):
             b = index[k]
-            s += w(math.hypot(x[a] - x[b], z[a] - z[b]), h)
+            rx = x[a] - x[b]
+            rz = z[a] - z[b]
+            s += w(math.sqrt(rx * rx + rz * rz), h)
         rho[a] = mass * s
     return rho
 
@@ -54,7 +56,7 @@ def pressure_gradient(x, z, p, rho, start, index, mass, h, targets, extrap, rho0
             b = index[k]
             rx = x[a] - x[b]
             rz = z[a] - z[b]
-            r = math.hypot(rx, rz)
+            r = math.sqrt(rx * rx + rz * rz)
             if r <= 0.0:
                 continue
             pb = p[b]
@@ -81,7 +83,7 @@ def divergence(x, z, u, v, rho, start, index, mass, h):
             b = index[k]
             rx = x[a] - x[b]
             rz = z[a] - z[b]
-            r = math.hypot(rx, rz)
+            r = math.sqrt(rx * rx + rz * rz)
             if r <= 0.0:
                 continue
             f = mass * dw_dr(r, h) / r
@@ -101,7 +103,7 @@ def divergence_difference(x, z, u, v, rho, start, index, mass, h):
             b = index[k]
             rx = x[a] - x[b]
             rz = z[a] - z[b]
-            r = math.hypot(rx, rz)
+            r = math.sqrt(rx * rx + rz * rz)
             if r <= 0.0:
                 continue
             f = mass * dw_dr(r, h) / r
@@ -119,7 +121,9 @@ def position_divergence(x, z, start, index, volume, h):
         s = 0.0
         for k in range(start[a], start[a + 1]):
             b = index[k]
-            r = math.hypot(x[a] - x[b], z[a] - z[b])
+            rx = x[a] - x[b]
+            rz = z[a] - z[b]
+            r = math.sqrt(rx * rx + rz * rz)
             s += r * dw_dr(r, h)
         out[a] = -volume * s
     return out
@@ -156,7 +160,7 @@ def pressure_gradient_renormalised(x, z, p, start, index, volume, h, targets, ex
             b = index[k]
             rx = x[a] - x[b]
             rz = z[a] - z[b]
-            r = math.hypot(rx, rz)
+            r = math.sqrt(rx * rx + rz * rz)
             if r <= 0.0:
                 continue
             pb = p[b]

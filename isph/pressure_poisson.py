@@ -14,7 +14,7 @@ particles (P = 0) and the back layers of walls (hydrostatic extrapolation, taken
 previous step) — move to the right-hand side, so the matrix is a symmetric M-matrix
 (k_ab = k_ba for equal masses), positive definite as soon as one row touches a known
 pressure, and preconditioned conjugate gradients apply. Assembly is numba, straight into
-CSR arrays with sorted column indices.
+CSR arrays (each row's diagonal first, then its neighbours in list order).
 
 The source (1/s²) is, with the density weight α of the scene:
 
@@ -41,7 +41,7 @@ from .kernels import dw_dr
 
 @njit(cache=True, inline="always")
 def _k(rx, rz, rho_a, rho_b, mass, h, eta2):
-    r = math.hypot(rx, rz)
+    r = math.sqrt(rx * rx + rz * rz)
     if r <= 0.0:
         return 0.0
     s = rho_a + rho_b
@@ -87,20 +87,15 @@ def _fill(x, z, rho, p_known, source, row, start, index, mass, h, offset, indice
         ra = row[a]
         if ra < 0:
             continue
-        pos = offset[a]
-        diag_pos = -1
+        diag_pos = offset[a]  # the diagonal first, then the neighbours in list order
+        indices[diag_pos] = ra
+        pos = diag_pos + 1
         diag = 0.0
         b_rhs = -source[a]
-        placed = False
         mx = 0.0  # Σ_b k_ab (r_a − r_b), for the air part of the support below
         mz = 0.0
         for k in range(start[a], start[a + 1]):
             b = index[k]
-            if not placed and b > a:
-                diag_pos = pos
-                indices[pos] = ra
-                pos += 1
-                placed = True
             if air[a] and dry[b]:
                 continue
             kab = _k(x[a] - x[b], z[a] - z[b], rho[a], rho[b], mass, h, eta2)
@@ -124,10 +119,6 @@ def _fill(x, z, rho, p_known, source, row, start, index, mass, h, offset, indice
                 pos += 1
             else:
                 b_rhs += kab * p_known[b]
-        if not placed:
-            diag_pos = pos
-            indices[pos] = ra
-            pos += 1
         if air[a]:
             # the part of the kernel support in the air: its neighbours take the
             # hydrostatic extrapolation P_a + ρ0 g·(r_b − r_a), and for a full support
@@ -192,7 +183,7 @@ def assemble(x, z, rho, p_known, source, unknown, start, index, mass, h, extrap=
           extrap, rho0, ax, az, air, float(g_air[0]), float(g_air[1]), dry)
     indptr = np.concatenate(([0], offset[1:][unknown]))
     A = sp.csr_matrix((data, indices, indptr), shape=(m, m))
-    A.has_sorted_indices = True
+    A.has_sorted_indices = False  # each row: the diagonal, then the neighbour-list order
     return A, rhs, row
 
 
@@ -209,11 +200,70 @@ class SolveStats:
         self.converged = True
 
 
+@njit(cache=True)
+def _jacobi_cg(indptr, indices, data, inv_diag, b, x0, tolerance, max_iterations):
+    """Jacobi-preconditioned conjugate gradients on a CSR matrix, warm-started from x0;
+    stops once |r| ≤ tolerance |b| (the recursively updated residual, as scipy's cg).
+
+    ``indices`` unsigned (a view of the CSR's column indices): numba then skips the
+    negative-index check on every gather, which made the product 2× slower than scipy's.
+    The vector updates are fused into the two passes per iteration.
+    Returns (x, iterations, converged).
+    """
+    m = b.shape[0]
+    x = x0.copy()
+    r = np.empty(m)
+    zr = np.empty(m)
+    p = np.empty(m)
+    q = np.empty(m)
+    bb = 0.0
+    rz = 0.0
+    rr = 0.0
+    for i in range(m):
+        s = 0.0
+        for k in range(indptr[i], indptr[i + 1]):
+            s += data[k] * x[indices[k]]
+        r[i] = b[i] - s
+        zr[i] = inv_diag[i] * r[i]
+        p[i] = zr[i]
+        bb += b[i] * b[i]
+        rz += r[i] * zr[i]
+        rr += r[i] * r[i]
+    limit = tolerance * tolerance * bb
+    iterations = 0
+    while rr > limit and iterations < max_iterations:
+        pq = 0.0
+        for i in range(m):
+            s = 0.0
+            for k in range(indptr[i], indptr[i + 1]):
+                s += data[k] * p[indices[k]]
+            q[i] = s
+            pq += p[i] * s
+        if pq <= 0.0:  # not positive definite along p: stop, reported as not converged
+            break
+        alpha = rz / pq
+        rz_new = 0.0
+        rr = 0.0
+        for i in range(m):
+            x[i] += alpha * p[i]
+            r[i] -= alpha * q[i]
+            zr[i] = inv_diag[i] * r[i]
+            rz_new += r[i] * zr[i]
+            rr += r[i] * r[i]
+        beta = rz_new / rz
+        rz = rz_new
+        for i in range(m):
+            p[i] = zr[i] + beta * p[i]
+        iterations += 1
+    return x, iterations, rr <= limit
+
+
 def solve(A, b, x0, tolerance=1e-6, max_iterations=1000, method="cg"):
     """Solve A P = b by preconditioned conjugate gradients, warm-started from ``x0``.
 
-    ``method``: ``cg`` (Jacobi preconditioner) or ``amg`` (pyamg smoothed aggregation as
-    the preconditioner). Returns (P, SolveStats).
+    ``method``: ``cg`` (Jacobi preconditioner, numba) or ``amg`` (scipy's cg with pyamg
+    smoothed aggregation as the preconditioner). Both stop once the residual is
+    ``tolerance`` times |b|. Returns (P, SolveStats).
     """
     stats = SolveStats()
     if A.shape[0] == 0:
@@ -225,24 +275,30 @@ def solve(A, b, x0, tolerance=1e-6, max_iterations=1000, method="cg"):
     if method == "amg":
         import pyamg
 
+        A.sort_indices()  # pyamg's aggregation expects sorted rows
         ml = pyamg.smoothed_aggregation_solver(A, symmetry="symmetric", max_coarse=200)
         M = ml.aspreconditioner(cycle="V")
+        t1 = time.perf_counter()
+        count = [0]
+
+        def tick(_):
+            count[0] += 1
+
+        x, info = spla.cg(A, b, x0=x0, rtol=tolerance, atol=0.0, maxiter=max_iterations,
+                          M=M, callback=tick)
+        iterations, converged = count[0], info == 0
     else:
-        d = A.diagonal()
-        inv = 1.0 / d
-        M = spla.LinearOperator(A.shape, matvec=lambda v: inv * v, dtype=float)
-    t1 = time.perf_counter()
-    count = [0]
-
-    def tick(_):
-        count[0] += 1
-
-    x, info = spla.cg(A, b, x0=x0, rtol=tolerance, atol=0.0, maxiter=max_iterations,
-                      M=M, callback=tick)
+        inv = 1.0 / A.diagonal()
+        unsigned = np.uint32 if A.indices.dtype == np.int32 else np.uint64
+        t1 = time.perf_counter()
+        x, iterations, converged = _jacobi_cg(
+            A.indptr.view(unsigned), A.indices.view(unsigned), A.data, inv,
+            np.asarray(b, dtype=np.float64), np.asarray(x0, dtype=np.float64),
+            float(tolerance), int(max_iterations))
     t2 = time.perf_counter()
-    stats.iterations = count[0]
+    stats.iterations = int(iterations)
     stats.residual = float(np.linalg.norm(b - A @ x) / bnorm)
     stats.setup_s = t1 - t0
     stats.solve_s = t2 - t1
-    stats.converged = info == 0
+    stats.converged = bool(converged)
     return x, stats

@@ -35,7 +35,7 @@ def shift(x, z, u, v, start, index, volume, h, dx, dt, coefficient, max_shift, t
             b = index[k]
             rx = x[a] - x[b]
             rz = z[a] - z[b]
-            r = math.hypot(rx, rz)
+            r = math.sqrt(rx * rx + rz * rz)
             if r <= 0.0:
                 continue
             ratio = w(r, h) / w_dx

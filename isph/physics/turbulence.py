@@ -38,7 +38,7 @@ def strain_rate(x, z, u, w, rho, start, index, mass, h, targets):
             b = index[k]
             rx = x[a] - x[b]
             rz = z[a] - z[b]
-            r = math.hypot(rx, rz)
+            r = math.sqrt(rx * rx + rz * rz)
             if r <= 0.0:
                 continue
             f = mass / rho[b] * dw_dr(r, h) / r
@@ -90,7 +90,7 @@ def stress_divergence(x, z, txx, txz, tzz, rho, start, index, mass, h, targets):
             b = index[k]
             rx = x[a] - x[b]
             rz = z[a] - z[b]
-            r = math.hypot(rx, rz)
+            r = math.sqrt(rx * rx + rz * rz)
             if r <= 0.0:
                 continue
             f = mass * dw_dr(r, h) / r

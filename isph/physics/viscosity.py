@@ -30,7 +30,7 @@ def viscous_acceleration(x, z, u, v, rho, nu, start, index, mass, h, targets):
             b = index[k]
             rx = x[a] - x[b]
             rz = z[a] - z[b]
-            r = math.hypot(rx, rz)
+            r = math.sqrt(rx * rx + rz * rz)
             if r <= 0.0:
                 continue
             f = (mass * 2.0 * (nu[a] + nu[b]) / (rho[a] + rho[b])
