@@ -3,7 +3,7 @@
 
 Prints particle-steps per second, the share of each stage and term of the step, and the
 wall time a whole 13-s run would take at this rate. Asserts nothing about time. Run:
-``python benchmarks/paper_case.py [--steps 200] [--dx 0.01] [--start 0]``; ``--start``
+``python benchmarks/paper_case.py [--steps 200] [--dx 0.01] [--start 0] [--method M]``; ``--start``
 first simulates that many seconds untimed (e.g. 7 to time the wave at the structure).
 Set NUMBA_NUM_THREADS to choose the number of threads (the target is one), and
 OPENBLAS_NUM_THREADS=1 (as Snakemake does for a one-thread job): numpy's BLAS threads
@@ -39,10 +39,14 @@ def main():
     ap.add_argument("--steps", type=int, default=200, help="timed steps (default 200)")
     ap.add_argument("--dx", type=float, default=None, help="override the scene's dx (m)")
     ap.add_argument("--start", type=float, default=0.0, help="untimed seconds first")
+    ap.add_argument("--method", choices=["two_level", "cg", "amg"], default=None,
+                    help="PPE solver (default: the scene's)")
     args = ap.parse_args()
     data = scene_mod.load(SCENE).data
     if args.dx:
         data["dx"] = args.dx
+    if args.method:
+        data.setdefault("pressure_solver", {})["method"] = args.method
     sc = scene_mod.from_dict(data)
     sim = Simulation(sc, progress=False)
     advance(sim, 5)  # compile and settle
@@ -63,7 +67,8 @@ def main():
           f"terms: {' '.join(st.terms)}")
     print(f"wall time {wall:.2f} s: {args.steps / wall:.1f} steps/s, "
           f"{n * args.steps / wall:.3e} particle-steps/s, "
-          f"{iterations / args.steps:.1f} PPE iterations per step, mean dt {dt_mean:.2e} s")
+          f"{iterations / args.steps:.1f} PPE iterations per step ({st.method}), "
+          f"mean dt {dt_mean:.2e} s")
     print(f"a {sc.duration:g}-s run at this rate: "
           f"{sc.duration / dt_mean * wall / args.steps / 60:.1f} min")
     print(f"resident memory {memory_before:.0f} MB before the timed steps, "

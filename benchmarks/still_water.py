@@ -24,7 +24,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=300, help="timed steps (default 300)")
     ap.add_argument("--dx", type=float, default=None, help="override the scene's dx (m)")
-    ap.add_argument("--method", choices=["cg", "amg"], default=None, help="PPE solver")
+    ap.add_argument("--method", choices=["two_level", "cg", "amg"], default=None, help="PPE solver")
     args = ap.parse_args()
     data = scene_mod.load(SCENE).data
     if args.dx:

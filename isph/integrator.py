@@ -31,6 +31,11 @@ from .neighbours import find_neighbours
 from .particles import FLUID
 from .physics import porous, shifting, turbulence, viscosity
 
+# side of the two-level PPE preconditioner's coarse cells, in particle spacings: on the
+# paper case's system at t = 6.7 s it took 16 / 21 / 24 / 32 iterations at 2 / 3 / 4 / 6 dx
+# (Jacobi alone 162); at 2 dx its factor cost more than the iterations saved
+COARSE_CELL = 3.0
+
 
 @njit(cache=True, parallel=True)
 def has_neighbour(flag, start, index):
@@ -220,7 +225,9 @@ class ProjectionStep:
         T.add("ppe_assembly", time.perf_counter() - t0)
         t0 = time.perf_counter()
         sol, stats = pressure_poisson.solve(A, b, P.p[unknown], self.tolerance,
-                                            self.max_iterations, self.method)
+                                            self.max_iterations, self.method,
+                                            (xs[unknown], zs[unknown]),
+                                            COARSE_CELL * self.dx)
         T.add("ppe_solve", time.perf_counter() - t0)
         self.last_solve = stats
 

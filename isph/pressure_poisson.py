@@ -36,6 +36,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 from numba import njit, prange
 
+from . import coarse_grid
 from .kernels import dw_dr
 
 
@@ -201,69 +202,83 @@ class SolveStats:
 
 
 @njit(cache=True)
-def _jacobi_cg(indptr, indices, data, inv_diag, b, x0, tolerance, max_iterations):
-    """Jacobi-preconditioned conjugate gradients on a CSR matrix, warm-started from x0;
-    stops once |r| ≤ tolerance |b| (the recursively updated residual, as scipy's cg).
+def _pcg(indptr, indices, data, inv_diag, agg, factor, b, x0, tolerance, max_iterations):
+    """Preconditioned conjugate gradients on a CSR matrix, warm-started from x0; stops
+    once |r| ≤ tolerance |b| (the recursively updated residual, as scipy's cg does).
 
+    The preconditioner is Jacobi, M⁻¹ r = D⁻¹ r (``inv_diag`` = 1/diag A), plus, where
+    ``factor`` has columns, the coarse-grid correction Rᵀ A_c⁻¹ R r of `coarse_grid`
+    (``agg``: the cell of each unknown, ``factor``: A_c's banded Cholesky factor).
     ``indices`` unsigned (a view of the CSR's column indices): numba then skips the
     negative-index check on every gather, which made the product 2× slower than scipy's.
-    The vector updates are fused into the two passes per iteration.
     Returns (x, iterations, converged).
     """
     m = b.shape[0]
+    n_cells = factor.shape[1]
     x = x0.copy()
     r = np.empty(m)
     zr = np.empty(m)
-    p = np.empty(m)
+    p = np.zeros(m)
     q = np.empty(m)
+    rc = np.empty(n_cells)
     bb = 0.0
-    rz = 0.0
     rr = 0.0
     for i in range(m):
         s = 0.0
         for k in range(indptr[i], indptr[i + 1]):
             s += data[k] * x[indices[k]]
         r[i] = b[i] - s
-        zr[i] = inv_diag[i] * r[i]
-        p[i] = zr[i]
         bb += b[i] * b[i]
-        rz += r[i] * zr[i]
         rr += r[i] * r[i]
     limit = tolerance * tolerance * bb
+    rz = 0.0
     iterations = 0
     while rr > limit and iterations < max_iterations:
+        for i in range(m):  # z = M⁻¹ r
+            zr[i] = inv_diag[i] * r[i]
+        if n_cells > 0:
+            rc[:] = 0.0
+            for i in range(m):
+                rc[agg[i]] += r[i]
+            coarse_grid.solve_banded(factor, rc)
+            for i in range(m):
+                zr[i] += rc[agg[i]]
+        rz_new = 0.0
+        for i in range(m):
+            rz_new += r[i] * zr[i]
+        beta = rz_new / rz if iterations > 0 else 0.0
+        rz = rz_new
         pq = 0.0
+        for i in range(m):
+            p[i] = zr[i] + beta * p[i]
         for i in range(m):
             s = 0.0
             for k in range(indptr[i], indptr[i + 1]):
                 s += data[k] * p[indices[k]]
             q[i] = s
             pq += p[i] * s
-        if pq <= 0.0:  # not positive definite along p: stop, reported as not converged
+        if not pq > 0.0:  # not positive definite along p: stop, reported as not converged
             break
         alpha = rz / pq
-        rz_new = 0.0
         rr = 0.0
         for i in range(m):
             x[i] += alpha * p[i]
             r[i] -= alpha * q[i]
-            zr[i] = inv_diag[i] * r[i]
-            rz_new += r[i] * zr[i]
             rr += r[i] * r[i]
-        beta = rz_new / rz
-        rz = rz_new
-        for i in range(m):
-            p[i] = zr[i] + beta * p[i]
         iterations += 1
-    return x, iterations, rr <= limit
+    return x, iterations, not rr > limit
 
 
-def solve(A, b, x0, tolerance=1e-6, max_iterations=1000, method="cg"):
+def solve(A, b, x0, tolerance=1e-6, max_iterations=1000, method="cg",
+          positions=None, cell=None):
     """Solve A P = b by preconditioned conjugate gradients, warm-started from ``x0``.
 
-    ``method``: ``cg`` (Jacobi preconditioner, numba) or ``amg`` (scipy's cg with pyamg
-    smoothed aggregation as the preconditioner). Both stop once the residual is
-    ``tolerance`` times |b|. Returns (P, SolveStats).
+    ``method``: ``two_level`` (Jacobi plus a coarse-grid correction on square cells of
+    side ``cell``, m, over the unknowns at ``positions`` = (x, z), m; `coarse_grid`),
+    ``cg`` (Jacobi alone) or ``amg`` (scipy's cg with pyamg smoothed aggregation as the
+    preconditioner). All stop once the residual is ``tolerance`` times |b|. Where the
+    coarse matrix is not positive definite, ``two_level`` falls back to Jacobi.
+    Returns (P, SolveStats).
     """
     stats = SolveStats()
     if A.shape[0] == 0:
@@ -287,14 +302,28 @@ def solve(A, b, x0, tolerance=1e-6, max_iterations=1000, method="cg"):
         x, info = spla.cg(A, b, x0=x0, rtol=tolerance, atol=0.0, maxiter=max_iterations,
                           M=M, callback=tick)
         iterations, converged = count[0], info == 0
-    else:
+    elif method in ("cg", "two_level"):
         inv = 1.0 / A.diagonal()
         unsigned = np.uint32 if A.indices.dtype == np.int32 else np.uint64
+        indptr, indices = A.indptr.view(unsigned), A.indices.view(unsigned)
+        agg, factor = np.zeros(0, np.int64), np.zeros((1, 0))
+        if method == "two_level":
+            if positions is None or cell is None:
+                raise ValueError("pressure_solver.method two_level needs the unknowns' "
+                                 "positions and the coarse cell size")
+            grid = coarse_grid.build(indptr, indices, A.data,
+                                     np.ascontiguousarray(positions[0], dtype=np.float64),
+                                     np.ascontiguousarray(positions[1], dtype=np.float64),
+                                     float(cell))
+            if grid is not None:
+                agg, factor, _ = grid
         t1 = time.perf_counter()
-        x, iterations, converged = _jacobi_cg(
-            A.indptr.view(unsigned), A.indices.view(unsigned), A.data, inv,
+        x, iterations, converged = _pcg(
+            indptr, indices, A.data, inv, agg, factor,
             np.asarray(b, dtype=np.float64), np.asarray(x0, dtype=np.float64),
             float(tolerance), int(max_iterations))
+    else:
+        raise ValueError(f"pressure_solver.method: unknown method {method!r}")
     t2 = time.perf_counter()
     stats.iterations = int(iterations)
     stats.residual = float(np.linalg.norm(b - A @ x) / bnorm)

@@ -45,12 +45,14 @@ def test_matrix_is_symmetric_and_diagonally_dominant():
     unknown = r < 0.07  # an inner disc; the ring around it has known pressure
     p_known = np.where(unknown, 0.0, 100.0)
     A, b, row = assemble(x, z, rho, p_known, np.zeros(n), unknown, start, index, 0.1, H)
-    diff = abs(A - A.T).max()
+    for i in range(A.shape[0]):  # each row: its diagonal first, every column once
+        cols = A.indices[A.indptr[i]:A.indptr[i + 1]]
+        assert cols[0] == i and np.unique(cols).size == cols.size
+    diff = abs(A - A.T).max()  # (scipy sorts the rows in place here)
     assert diff <= 1e-12 * abs(A).max()
     d = A.diagonal()
     off = np.asarray(abs(A).sum(axis=1)).ravel() - d
     assert np.all(d >= off - 1e-12 * d)
-    assert np.all(A.indices[A.indptr[0]:A.indptr[1]] == np.sort(A.indices[A.indptr[0]:A.indptr[1]]))
     # a constant known pressure on the ring with zero source gives that constant inside
     P, stats = solve(A, b, np.zeros(A.shape[0]), tolerance=1e-10)
     assert stats.converged
@@ -75,7 +77,7 @@ def test_first_solve_in_a_still_tank_is_hydrostatic(tank_scene):
     assert np.abs(P.w[interior]).max() < 0.05 * abs(sc.gravity) * 0.002
 
 
-@pytest.mark.parametrize("method", ["cg", "amg"])
+@pytest.mark.parametrize("method", ["cg", "two_level", "amg"])
 def test_every_solver_reaches_the_tolerance_and_the_same_pressure(method):
     """A jittered disc with a random source and known ring pressure: each method stops
     at |b − A P| ≤ tol |b| from a warm start and agrees with a direct solve within what
@@ -91,7 +93,7 @@ def test_every_solver_reaches_the_tolerance_and_the_same_pressure(method):
                          unknown, start, index, 0.1, H)
     exact = spla.spsolve(A.tocsc(), b)
     x0 = exact + rng.normal(0, 1.0, exact.size)  # a warm start off by about 1 Pa
-    P, stats = solve(A, b, x0, 1e-8, 1000, method)
+    P, stats = solve(A, b, x0, 1e-8, 1000, method, (x[unknown], z[unknown]), 3 * DX)
     assert stats.converged and stats.residual <= 1.5e-8
     assert np.linalg.norm(b - A @ P) <= 1.5e-8 * np.linalg.norm(b)
     # the error is bounded by the residual over the smallest eigenvalue
@@ -116,3 +118,32 @@ def test_a_particle_with_only_dry_walls_around_it_is_in_the_air():
     A2, b2, _ = assemble(x, z, np.full(n, 1000.0), np.zeros(n), source, unknown, start,
                          index, 0.1, H, air=unknown.copy(), g_air=(0.0, -9.81))
     assert A2[0, 0] > 0.0 and b2[0] == pytest.approx(-5.0e3)
+
+
+def test_the_coarse_grid_cuts_the_iterations_in_a_long_flume():
+    """A long, shallow box of still water (400 × 14 particles, known pressure on its
+    top row): Jacobi-CG needs of the order of L/dx iterations to carry the correction
+    along it; the two-level preconditioner's coarse solve does that at once. Both reach
+    the same pressure, the hydrostatic one to the solver's tolerance."""
+    nx, nz = 400, 14
+    X, Z = np.meshgrid(np.arange(nx) * DX, -np.arange(nz) * DX)
+    x, z = X.ravel(), Z.ravel()
+    n = x.size
+    start, index = find_neighbours(x, z, np.ones(n, bool), 2 * H)
+    top = z > -0.5 * DX
+    unknown = ~top
+    # the hydrostatic source of a lattice at rest: the Laplacian of ρ g |z| is zero, and
+    # the walls around the box are left out, so the rows at its sides and bottom only
+    # see fewer neighbours; the known top row carries the level
+    p_known = np.zeros(n)
+    A, b, row = assemble(x, z, np.full(n, 1000.0), p_known, np.zeros(n), unknown, start,
+                         index, 1000.0 * DX * DX, H)
+    b = b + A @ (1000.0 * 9.81 * -z[unknown])  # a right-hand side whose solution is ρ g |z|
+    x0 = np.zeros(A.shape[0])
+    P1, s1 = solve(A, b, x0, 1e-8, 5000, "cg")
+    P2, s2 = solve(A, b, x0, 1e-8, 5000, "two_level", (x[unknown], z[unknown]), 3 * DX)
+    assert s1.converged and s2.converged
+    assert s2.iterations * 3 < s1.iterations  # measured: 27 against 134
+    exact = 1000.0 * 9.81 * -z[unknown]
+    for P in (P1, P2):
+        assert np.abs(P - exact).max() < 1e-5 * exact.max()

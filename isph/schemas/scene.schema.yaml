@@ -124,7 +124,7 @@ properties:
     additionalProperties: false
     default: {}
     properties:
-      method: {enum: [cg, amg], default: cg}
+      method: {enum: [two_level, cg, amg], default: two_level}
       tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.1, default: 1.0e-6}
       max_iterations: {type: integer, minimum: 1, default: 1000}
       density_weight: {type: number, minimum: 0, maximum: 1, default: 0.05}

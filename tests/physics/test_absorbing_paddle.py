@@ -3,12 +3,20 @@ wave envelope steady once the reflection has come back; the same flume with a pl
 (reflecting) paddle does not: the waves re-reflected by the paddle pile up.
 
 Flume 2.5 m long (two wavelengths, so that re-reflected waves add in phase), d = 0.2 m,
-T = 1 s, H = 0.04 m, dx = 0.02 m, 20 s. The wave needs about 4 s for a round trip."""
+T = 1 s, H = 0.04 m, dx = 0.02 m, 20 s. The wave needs about 4 s for a round trip.
+
+The envelope is the first-harmonic height 2|a(ω)| over each 4-s window
+(`complex_amplitude`), not the crest-to-trough range: the range picks the extremes of the
+gauge's particle noise, and across four solver settings whose pressures agree to 1e-6 of
+their size (Jacobi or two-level preconditioner, tolerance 1e-6 or 1e-9) its max/min ratio
+with absorption scattered over 1.08–1.29, the first harmonic's over 1.07–1.14. Without
+absorption the first harmonic grows 1.6-fold over the same windows."""
 
 import numpy as np
 import pytest
 
 from isph import scene as scene_mod
+from isph.analysis.reflection import complex_amplitude
 from isph.simulation import Simulation
 
 from .recording import GaugeRecord
@@ -32,14 +40,14 @@ def closed_flume(absorbing):
 
 
 def envelopes(absorbing):
-    """Crest-to-trough range at the gauge in the 4-s windows from 8, 12 and 16 s."""
+    """First-harmonic wave height (m) at the gauge in the 4-s windows from 8, 12, 16 s."""
     rec = GaugeRecord()
     Simulation(closed_flume(absorbing), progress=False).run(rec)
     t, eta = rec.t, rec.eta(0)
     out = []
     for start in (8.0, 12.0, 16.0):
         m = (t >= start) & (t < start + 4.0)
-        out.append(eta[m].max() - eta[m].min())
+        out.append(2 * abs(complex_amplitude(t[m], eta[m], 1.0)))
     return np.array(out)
 
 

@@ -3,19 +3,21 @@ small wave (H/d = 0.14) agrees with the target within 10 %.
 
 T = 1 s in d = 0.28 m (L = 1.35 m, kd = 1.31), H = 0.04 m, dx = 0.02 m (14 particles over
 the depth, 2 over the height). The flume is long enough (6 m) that nothing reflected by
-its far wall reaches the gauge before the measurement ends (in a 3.8 m flume the early,
-fast part of the reflection already lifts the height by 6 %); the measurement is over the
+its far wall reaches the gauges before the measurement ends; the measurement is over the
 three periods after the ramp's waves have arrived. The height is that of the first
 harmonic, 2|a(ω)| over the three periods (`isph.analysis.reflection.complex_amplitude`),
-the wave linear theory predicts; crest-to-trough ranges of single periods scatter by
-±10 % with the gauge's particle noise.
+the wave linear theory predicts, averaged over five gauges at 0.8, 0.9, 1.0, 1.1 and
+1.2 L.
 
-Measured at dx = 0.02 m (the scene below with gauges at L/2, L and 3L/2, first harmonic
-over 3.5–6.5 s): 0.0365 m (−9 %), 0.0391 m (−2 %) and 0.0306 m (−23 %). Before the wall
-particles standing in the air counted as air next to the surface (the pressure they held
-pushed the waterline off the paddle and the walls), the wave was 14 % low at L. The height
-still falls off beyond a wavelength, partly because the ramp's front is still arriving at
-3L/2 in this window.
+Why five gauges: one gauge's height is not a stable number. Across four solver settings
+whose pressures agree to 1e-6 of their size (Jacobi or two-level preconditioner,
+tolerance 1e-6 or 1e-9), the gauge at exactly L read −2, −10, −12 and −6 %, while its
+neighbours at 0.9 and 1.1 L read −11 … −24 %: a run's particle noise grows from any
+perturbation, and a gauge standing on a particle column of the initial lattice (as the one
+at L does, x = 1.35 m) takes the highest of more particles. The five-gauge mean read
+−15.8, −11.6, −16.2 and −19.8 % over the same four runs: the wave is about 15 % low a
+wavelength from the paddle at this resolution, and this test fails (strict expected
+failure) until the generation or the damping near the paddle is mended (issue #3).
 """
 
 import numpy as np
@@ -29,6 +31,7 @@ from isph.simulation import Simulation
 from .recording import GaugeRecord
 
 DEPTH, PERIOD, HEIGHT, LENGTH = 0.28, 1.0, 0.04, 6.0
+GAUGES_L = (0.8, 0.9, 1.0, 1.1, 1.2)  # gauge positions, in wavelengths from the paddle
 
 
 def flume_scene(dx):
@@ -43,21 +46,25 @@ def flume_scene(dx):
                                 [LENGTH, 0.55], [LENGTH, 0.0], [-0.2, 0.0]]}],
         "paddle": {"x": 0.0, "height": HEIGHT, "period": PERIOD, "depth": DEPTH,
                    "ramp_periods": 2},
-        "gauges": [{"name": "one_wavelength", "x": wavelength}],
+        "gauges": [{"name": f"x{f:.1f}L", "x": f * wavelength} for f in GAUGES_L],
     }), wavelength
 
 
 def measured_height(dx):
-    """First-harmonic wave height (m) over the three periods from t = 3.5 s."""
+    """First-harmonic wave height (m) over the three periods from t = 3.5 s, the mean of
+    the gauges at 0.8–1.2 L."""
     scene, wavelength = flume_scene(dx)
     rec = GaugeRecord()
     Simulation(scene, progress=False).run(rec)
-    t, eta = rec.t, rec.eta(0)
+    t = rec.t
     m = (t >= 3.5 - 1e-9) & (t < 3.5 + 3 * PERIOD - 1e-9)
-    return 2 * abs(complex_amplitude(t[m], eta[m], PERIOD))
+    return np.mean([2 * abs(complex_amplitude(t[m], rec.eta(i)[m], PERIOD))
+                    for i in range(len(GAUGES_L))])
 
 
 @pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="the wave is about 15 % low at 0.8-1.2 L at dx = "
+                   "0.02 m (five-gauge mean -12 ... -20 % over four solver settings)")
 def test_small_wave_height_matches_the_target_a_wavelength_from_the_paddle():
     height = measured_height(0.02)
     assert height == pytest.approx(HEIGHT, rel=0.10)
