@@ -23,11 +23,10 @@ presets:
   paper: {dx: 0.01, duration: 13.0}
   quick: {dx: 0.02, duration: 13.0}
 
-# The preset `snakemake --cores 2` runs; `--config preset=paper` picks another. The default
-# is `quick` because `paper` (dx = 0.01 m, about 16,000 particles per design) takes well over
-# the 20 minutes that the default should need on a 2-core machine; switch the default to
-# `paper` once the solver finishes all three designs within 20 minutes there.
-preset: quick
+# The preset `snakemake --cores 2` runs; `--config preset=quick` picks another. The default
+# is the paper's resolution: its three designs (about 16,000 particles each) take about
+# 15 minutes on a 2-core machine, within the 20 that the default should need there.
+preset: paper
 
 # Threads per job; NUMBA_NUM_THREADS of each simulation. With --cores 2 and simulate: 1
 # two designs run side by side.

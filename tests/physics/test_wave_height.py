@@ -14,10 +14,10 @@ whose pressures agree to 1e-6 of their size (Jacobi or two-level preconditioner,
 tolerance 1e-6 or 1e-9), the gauge at exactly L read −2, −10, −12 and −6 %, while its
 neighbours at 0.9 and 1.1 L read −11 … −24 %: a run's particle noise grows from any
 perturbation, and a gauge standing on a particle column of the initial lattice (as the one
-at L does, x = 1.35 m) takes the highest of more particles. The five-gauge mean read
-−15.8, −11.6, −16.2 and −19.8 % over the same four runs: the wave is about 15 % low a
+at L does, x = 1.35 m) probably takes the highest of more particles. The five-gauge mean read
+−11.6, −15.8, −16.2 and −19.8 % over the same four runs: the wave is about 15 % low a
 wavelength from the paddle at this resolution, and this test fails (strict expected
-failure) until the generation or the damping near the paddle is mended (issue #3).
+failure) until the generation or the damping near the paddle is mended.
 """
 
 import numpy as np

@@ -13,25 +13,25 @@ CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
 DESIGNS = [d if isinstance(d, str) else d["name"] for d in CONFIG["designs"]]
 
 
-def test_the_default_preset_is_quick_and_plans_every_design():
-    assert CONFIG["preset"] == "quick" and CONFIG["baseline"] == "porous"
+def test_the_default_preset_is_paper_and_plans_every_design():
+    assert CONFIG["preset"] == "paper" and CONFIG["baseline"] == "porous"
     assert DESIGNS == ["porous", "vertical", "sloping"]
     proc = snakemake("-n", "--forceall", "--cores", "2")
     assert proc.returncode == 0, proc.output
     for name in DESIGNS:
         for f in ("scene.yaml", "particles.nc", "gauges.nc", "simulate.log", "benchmark.tsv"):
-            assert f"results/quick/{name}/{f}" in proc.output
-    assert "results/quick/summary/overtopping.csv" in proc.output
-    assert "results/quick/figures/fig11_overtopping.pdf" in proc.output
+            assert f"results/paper/{name}/{f}" in proc.output
+    assert "results/paper/summary/overtopping.csv" in proc.output
+    assert "results/paper/figures/fig11_overtopping.pdf" in proc.output
     assert job_counts(proc.output) == {"prepare_scene": 3, "simulate": 3, "analyse": 1,
                                        "figure_setups": 1, "figures": 1, "all": 1}
 
 
 def test_a_preset_chosen_on_the_command_line():
-    proc = snakemake("-n", "--forceall", "--cores", "2", "--config", "preset=paper")
+    proc = snakemake("-n", "--forceall", "--cores", "2", "--config", "preset=quick")
     assert proc.returncode == 0, proc.output
-    assert "results/paper/vertical/particles.nc" in proc.output
-    assert "results/quick/" not in proc.output
+    assert "results/quick/vertical/particles.nc" in proc.output
+    assert "results/paper/" not in proc.output
 
 
 def test_validation_scenes_are_a_separate_target():
@@ -50,11 +50,11 @@ BAD_CONFIGS = [
     ({"presset": "paper"}, "config: presset: unknown key (did you mean 'preset'?)"),
     ({"baseline": "rubble"},
      "config: baseline: 'rubble' is not one of the designs (porous, vertical, sloping)"),
-    ({"presets": {"quick": {"dx": "fine"}}},
-     "config: presets.quick applied to config/variants/porous.yaml: dx: 'fine' is not of "
+    ({"presets": {"paper": {"dx": "fine"}}},
+     "config: presets.paper applied to config/variants/porous.yaml: dx: 'fine' is not of "
      "type 'number'"),
-    ({"presets": {"quick": {"dx": 0.02, "duration": -1}}},
-     "config: presets.quick applied to config/variants/porous.yaml: duration: -1 is less "
+    ({"presets": {"paper": {"dx": 0.01, "duration": -1}}},
+     "config: presets.paper applied to config/variants/porous.yaml: duration: -1 is less "
      "than or equal to the minimum of 0"),
     ({"designs": ["porous", {"name": "vertical", "eurotop": {"type": "cliff"}}]},
      "config: designs[1].eurotop.type: 'cliff' is not one of"),
@@ -98,16 +98,16 @@ def test_adding_a_design_is_a_scene_file_and_one_config_line(tmp_path):
 
     proc = snakemake("-n", "--cores", "2", cwd=wf)
     assert proc.returncode == 0, proc.output
-    assert "results/quick/rubble/particles.nc" in proc.output
+    assert "results/paper/rubble/particles.nc" in proc.output
     # four designs: velocity Figs. 2-5, then pressure from Fig. 6
-    assert "results/quick/figures/fig05_velocity_rubble.png" in proc.output
-    assert "results/quick/figures/fig06_pressure_porous.png" in proc.output
+    assert "results/paper/figures/fig05_velocity_rubble.png" in proc.output
+    assert "results/paper/figures/fig06_pressure_porous.png" in proc.output
     assert job_counts(proc.output)["simulate"] == 4
 
     # the new design's scene is made and validated with the preset applied
-    proc = snakemake("--cores", "1", "results/quick/rubble/scene.yaml", cwd=wf)
+    proc = snakemake("--cores", "1", "results/paper/rubble/scene.yaml", cwd=wf)
     assert proc.returncode == 0, proc.output
-    made = yaml.safe_load((wf / "results/quick/rubble/scene.yaml").read_text())
-    assert made["name"] == "rubble" and made["dx"] == 0.02 and made["duration"] == 13.0
+    made = yaml.safe_load((wf / "results/paper/rubble/scene.yaml").read_text())
+    assert made["name"] == "rubble" and made["dx"] == 0.01 and made["duration"] == 13.0
     assert made["porous"][0]["drag_coefficient"] == 2.5
     assert made["time_step"]["cfl"] == 0.25  # defaults filled in

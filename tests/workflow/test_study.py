@@ -35,15 +35,15 @@ def test_the_study_plans_two_designs_over_seven_cases():
     for design in ("porous", "vertical"):
         for case in CASES[1:2] + CASES[3:]:
             for f in ("scene.yaml", "particles.nc", "gauges.nc", "benchmark.tsv"):
-                assert f"results/quick/study/{design}/{case}/{f}" in proc.output
+                assert f"results/paper/study/{design}/{case}/{f}" in proc.output
         for case in ("dx0.02", "dx0.01"):
-            assert f"results/quick/study/{design}/{case}/" not in proc.output
+            assert f"results/paper/study/{design}/{case}/" not in proc.output
         assert f"results/quick/{design}/gauges.nc" in proc.output
         assert f"results/paper/{design}/gauges.nc" in proc.output
-    assert "results/quick/study/sloping" not in proc.output
+    assert "results/paper/study/sloping" not in proc.output
     for name in ("speed_accuracy.csv", "speed_accuracy.md", "convergence.csv", "pareto.png",
                  "pareto.pdf"):
-        assert f"results/quick/study/{name}" in proc.output
+        assert f"results/paper/study/{name}" in proc.output
 
 
 def test_without_reuse_every_case_runs_in_the_study_folder(tmp_path):
@@ -53,7 +53,7 @@ def test_without_reuse_every_case_runs_in_the_study_folder(tmp_path):
     assert proc.returncode == 0, proc.output
     assert job_counts(proc.output) == {"prepare_study_scene": 14, "simulate_study": 14,
                                        "study_analyse": 1, "study": 1}
-    assert "results/quick/study/porous/dx0.01/gauges.nc" in proc.output
+    assert "results/paper/study/porous/dx0.01/gauges.nc" in proc.output
 
 
 def test_the_default_target_does_not_run_the_study():
@@ -75,7 +75,7 @@ BAD_STUDY = [
      "config: study.tolerances[0]: 0.5 is greater than the maximum of 0.1"),
     ({"study": {"time_step_factors": [0.5, 4.0]}},
      "config: study.time_step_factors[1] (case dt4) applied to config/variants/porous.yaml "
-     "with preset 'quick': time_step.cfl: 1.0 is greater than the maximum of 0.5"),
+     "with preset 'paper': time_step.cfl: 1.0 is greater than the maximum of 0.5"),
     ({"study": {"designs": ["porous", "rubble"]}},
      "config: study.designs[1]: 'rubble' is not one of the designs (porous, vertical, "
      "sloping)"),
