@@ -13,8 +13,10 @@ Why five gauges: one gauge's height is not a stable number. Across four solver s
 whose pressures agree to 1e-6 of their size (Jacobi or two-level preconditioner,
 tolerance 1e-6 or 1e-9), the gauge at exactly L read −2, −10, −12 and −6 %, while its
 neighbours at 0.9 and 1.1 L read −11 … −24 %: a run's particle noise grows from any
-perturbation, and a gauge standing on a particle column of the initial lattice (as the one
-at L does, x = 1.35 m) probably takes the highest of more particles. The five-gauge mean read
+perturbation, and the height varies along the flume by more than the target's 10 % (the
+place x = 1.35 m reads high in every run; not because that gauge stands on a particle
+column of the initial lattice: five gauges on columns and five between them read −17.6
+and −15.7 % on average in one run). The five-gauge mean read
 −11.6, −15.8, −16.2 and −19.8 % over the same four runs: the wave is about 15 % low a
 wavelength from the paddle at this resolution, and this test fails (strict expected
 failure) until the generation or the damping near the paddle is mended.
