@@ -114,8 +114,8 @@ def solve_banded(factor, y):
 def build(indptr, indices, data, x, z, cell, budget=8.0):
     """The coarse grid for the CSR matrix (unsigned index views) whose unknowns sit at
     (x, z) (m), cells of side ``cell`` (m) enlarged until the factor costs at most
-    ``budget`` × nnz. Returns (aggregate per unknown, factor L, cell side used) or None
-    where the coarse matrix is not positive definite."""
+    ``budget`` × nnz. Returns (aggregate per unknown, factor L) or None where the coarse
+    matrix is not positive definite."""
     nnz = max(int(data.shape[0]), 1)
     while True:
         agg, n_cells = aggregate(x, z, cell)
@@ -126,4 +126,4 @@ def build(indptr, indices, data, x, z, cell, budget=8.0):
     factor = coarse_matrix(indptr, indices, data, agg, n_cells, band)
     if not cholesky_banded(factor):
         return None
-    return agg, factor, cell
+    return agg, factor

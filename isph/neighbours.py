@@ -60,6 +60,15 @@ def _bin(x, z, active, side):
     return cell, count, order, nx, nz
 
 
+@njit(cache=True, inline="always")
+def _block(c, nx, nz):
+    """The block of cells around cell c: its columns lo..hi and rows z0..z1 − 1."""
+    cx = c % nx
+    cz = c // nx
+    return (max(cx - REACH, 0), min(cx + REACH, nx - 1), max(cz - REACH, 0),
+            min(cz + REACH, nz - 1) + 1)
+
+
 @njit(cache=True, parallel=True)
 def _pairs(x, z, cell, cell_start, order, nx, nz, radius):
     n = x.shape[0]
@@ -74,12 +83,9 @@ def _pairs(x, z, cell, cell_start, order, nx, nz, radius):
         c = cell[a]
         if c < 0:
             continue
-        cx = c % nx
-        cz = c // nx
-        lo = max(cx - REACH, 0)
-        hi = min(cx + REACH, nx - 1)
+        lo, hi, z0, z1 = _block(c, nx, nz)
         t = 0
-        for jz in range(max(cz - REACH, 0), min(cz + REACH, nz - 1) + 1):
+        for jz in range(z0, z1):
             t += cell_start[jz * nx + hi + 1] - cell_start[jz * nx + lo]
         bound[a + 1] = t
     for a in range(n):
@@ -91,14 +97,11 @@ def _pairs(x, z, cell, cell_start, order, nx, nz, radius):
         c = cell[a]
         if c < 0:
             continue
-        cx = c % nx
-        cz = c // nx
-        lo = max(cx - REACH, 0)
-        hi = min(cx + REACH, nx - 1)
+        lo, hi, z0, z1 = _block(c, nx, nz)
         xa = x[a]
         za = z[a]
         k = bound[a]
-        for jz in range(max(cz - REACH, 0), min(cz + REACH, nz - 1) + 1):
+        for jz in range(z0, z1):
             for s in range(cell_start[jz * nx + lo], cell_start[jz * nx + hi + 1]):
                 ddx = xa - xc[s]
                 ddz = za - zc[s]

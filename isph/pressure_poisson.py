@@ -316,7 +316,7 @@ def solve(A, b, x0, tolerance=1e-6, max_iterations=1000, method="cg",
                                      np.ascontiguousarray(positions[1], dtype=np.float64),
                                      float(cell))
             if grid is not None:
-                agg, factor, _ = grid
+                agg, factor = grid
         t1 = time.perf_counter()
         x, iterations, converged = _pcg(
             indptr, indices, A.data, inv, agg, factor,
