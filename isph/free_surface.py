@@ -40,3 +40,25 @@ def walls_at_surface_level(is_wall, fluid_free, z, start, index, tolerance):
                 out[a] = True
                 break
     return out
+
+
+@njit(cache=True, parallel=True)
+def dry_walls(is_wall, is_fluid, z, nz, start, index, tolerance):
+    """True for wall particles that stand in the air: no fluid neighbour at or above
+    z_wall − ``tolerance`` (m), and a face that does not look down (n_z > −0.5; the
+    underside of a deck is wet where fluid touches it from below). Left out of the
+    fluid's ∇·r, they no longer fill the kernel support of the fluid at a wall's
+    waterline, which is then found on the free surface like the rest of the surface."""
+    n = z.shape[0]
+    out = np.zeros(n, np.bool_)
+    for a in prange(n):
+        if not is_wall[a] or nz[a] < -0.5:
+            continue
+        dry = True
+        for k in range(start[a], start[a + 1]):
+            b = index[k]
+            if is_fluid[b] and z[b] >= z[a] - tolerance:
+                dry = False
+                break
+        out[a] = dry
+    return out

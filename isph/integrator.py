@@ -11,7 +11,13 @@ Wall particles are fixed (the paddle's move rigidly, `step(moving=…)`). The wa
 that faces the fluid is in the pressure solve wherever it touches fluid; the layers
 behind it extrapolate hydrostatically from each particle that sums over them
 (`pressure_poisson.assemble`). In every sum a wall particle counts with the reference
-density ρ0. On free-surface particles the pressure gradient is the renormalised one.
+density ρ0. The pressure gradient of eq 7 is the kernel-corrected (renormalised) one on
+every fluid particle, eq 11 only where a particle has too few neighbours for it (spray);
+`pressure_solver.gradient: symmetric` keeps eq 11 inside the fluid and the corrected one
+on the free surface only. Eq 11 is not zero for a uniform pressure where the surface cuts
+the kernel support: in the rows below the surface it adds a force of order g that does not
+shrink with dx, and it damped a standing wave by 15 % a period at every spacing from 0.02
+to 0.005 m (`tests/physics/test_standing_wave.py`).
 Wall particles whose pressure is zero because they stand in the air ("dry": flagged
 free, or backing one that is) count as air, not as wall, in the rows next to the surface
 and in the renormalised gradient: at P = 0 they sit above the hydrostatic line that the
@@ -83,6 +89,7 @@ class ProjectionStep:
         self.tolerance = float(ppe["tolerance"])
         self.max_iterations = int(ppe["max_iterations"])
         self.method = ppe["method"]
+        self.renormalised = ppe["gradient"] == "renormalised"
         fs = scene.section("free_surface")
         self.div_threshold = float(fs["divergence_threshold"])
         self.rho_threshold = float(fs["density_threshold"])
@@ -118,7 +125,11 @@ class ProjectionStep:
         P = self.particles
         start, index = find_neighbours(P.x, P.z, np.ones(P.n, bool), self.radius)
         P.rho[:] = operators.density(P.x, P.z, start, index, self.mass, self.h)
-        div_r = operators.position_divergence(P.x, P.z, start, index, self.volume, self.h)
+        fluid = P.kind == FLUID
+        dry = free_surface.dry_walls(~fluid, fluid, P.z, P.nz, start, index,
+                                     0.5 * self.dx)
+        div_r = operators.position_divergence(P.x, P.z, start, index, self.volume, self.h,
+                                              fluid, dry)
         self.free = free_surface.detect(div_r, P.rho, self.rho0, self.div_threshold,
                                         self.rho_threshold)
 
@@ -192,7 +203,10 @@ class ProjectionStep:
         t0 = time.perf_counter()
         rho_star = operators.density(xs, zs, start, index, self.mass, self.h)
         rho_eff = self._effective_density(rho_star, fluid)
-        div_r = operators.position_divergence(xs, zs, start, index, self.volume, self.h)
+        dry_wall = free_surface.dry_walls(~fluid, fluid, zs, P.nz, start, index,
+                                          0.5 * self.dx)
+        div_r = operators.position_divergence(xs, zs, start, index, self.volume, self.h,
+                                              fluid, dry_wall)
         free = free_surface.detect(div_r, rho_star, self.rho0, self.div_threshold,
                                    self.rho_threshold)
         free |= free_surface.walls_at_surface_level(~fluid, free & fluid, zs, start, index,
@@ -238,13 +252,17 @@ class ProjectionStep:
         # back layers: the pressure of their front particle plus the hydrostatic
         # difference (what the outputs show; the sums above extrapolate per pair)
         boundaries.back_layer_pressure(p_new, xs, zs, P.backing, self.rho0, gax, gaz)
+        # eq 11 on all fluid, then the kernel-corrected gradient over it on all fluid
+        # (default) or on the surface only (`pressure_solver.gradient: symmetric`); eq 11
+        # stays where a particle has too few neighbours for the correction, which happens
+        # off the surface too (fluid beside wall particles that count as air)
         gx, gz = operators.pressure_gradient(xs, zs, p_new, rho_eff, start, index,
                                              self.mass, self.h, fluid, extrap, self.rho0,
                                              gax, gaz)
+        corrected = fluid if self.renormalised else fluid & free
         operators.pressure_gradient_renormalised(xs, zs, p_new, start, index,
-                                                 self.volume, self.h, fluid & free, extrap,
-                                                 self.rho0, gax, gaz, 0.1, dry,
-                                                 gx, gz)
+                                                 self.volume, self.h, corrected, extrap,
+                                                 self.rho0, gax, gaz, 0.1, dry, gx, gz)
         u_new = np.where(fluid, us - dt * gx, P.u)
         w_new = np.where(fluid, ws - dt * gz, P.w)
         x_new = P.x + 0.5 * dt * (P.u + u_new)

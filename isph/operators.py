@@ -113,14 +113,18 @@ def divergence_difference(x, z, u, v, rho, start, index, mass, h):
 
 
 @njit(cache=True, parallel=True)
-def position_divergence(x, z, start, index, volume, h):
-    """∇·r = −Σ_b V_b r_ab·∇_a W_ab with a constant particle volume V_b (m²)."""
+def position_divergence(x, z, start, index, volume, h, fluid, dry):
+    """∇·r = −Σ_b V_b r_ab·∇_a W_ab with a constant particle volume V_b (m²). For a
+    fluid particle (``fluid``) the wall particles flagged ``dry`` (in the air above the
+    water beside them) are left out of the sum, as the air is."""
     n = x.shape[0]
     out = np.zeros(n)
     for a in prange(n):
         s = 0.0
         for k in range(start[a], start[a + 1]):
             b = index[k]
+            if fluid[a] and dry[b]:
+                continue
             rx = x[a] - x[b]
             rz = z[a] - z[b]
             r = math.sqrt(rx * rx + rz * rz)

@@ -1,3 +1,10 @@
+import os
+
+# one BLAS thread, as the workflow's jobs have: numpy's BLAS threads spinning on the PPE
+# solver's vector operations beside numba's threads made the dx = 0.01 m flume of the
+# wave-height test take 321 s instead of 101 s on 2 cores (set before numpy loads)
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
 import copy
 
 import pytest

@@ -85,5 +85,6 @@ def test_density_and_position_divergence_inside(lattice):
     x, z, start, index, c = lattice
     rho = operators.density(x, z, start, index, MASS, H)
     assert rho[c] == pytest.approx(1000.0, rel=1e-3)
-    div_r = operators.position_divergence(x, z, start, index, DX * DX, H)
+    none = np.zeros(x.shape[0], bool)
+    div_r = operators.position_divergence(x, z, start, index, DX * DX, H, none, none)
     assert div_r[c] == pytest.approx(2.0, rel=0.01)

@@ -128,6 +128,7 @@ properties:
       tolerance: {type: number, exclusiveMinimum: 0, maximum: 0.1, default: 1.0e-6}
       max_iterations: {type: integer, minimum: 1, default: 1000}
       density_weight: {type: number, minimum: 0, maximum: 1, default: 0.05}
+      gradient: {enum: [renormalised, symmetric], default: renormalised}
   free_surface:
     type: object
     additionalProperties: false

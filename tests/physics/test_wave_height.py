@@ -1,25 +1,22 @@
 """The generated wave: in an empty flume, a wavelength from the paddle, the height of a
 small wave (H/d = 0.14) agrees with the target within 10 %.
 
-T = 1 s in d = 0.28 m (L = 1.35 m, kd = 1.31), H = 0.04 m, dx = 0.02 m (14 particles over
-the depth, 2 over the height). The flume is long enough (6 m) that nothing reflected by
+T = 1 s in d = 0.28 m (L = 1.35 m, kd = 1.31), H = 0.04 m, dx = 0.01 m (28 particles over
+the depth, 4 over the height). The flume is long enough (6 m) that nothing reflected by
 its far wall reaches the gauges before the measurement ends; the measurement is over the
 three periods after the ramp's waves have arrived. The height is that of the first
 harmonic, 2|a(ω)| over the three periods (`isph.analysis.reflection.complex_amplitude`),
 the wave linear theory predicts, averaged over five gauges at 0.8, 0.9, 1.0, 1.1 and
 1.2 L.
 
-Why five gauges: one gauge's height is not a stable number. Across four solver settings
-whose pressures agree to 1e-6 of their size (Jacobi or two-level preconditioner,
-tolerance 1e-6 or 1e-9), the gauge at exactly L read −2, −10, −12 and −6 %, while its
-neighbours at 0.9 and 1.1 L read −11 … −24 %: a run's particle noise grows from any
-perturbation, and the height varies along the flume by more than the target's 10 % (the
-place x = 1.35 m reads high in every run; not because that gauge stands on a particle
-column of the initial lattice: five gauges on columns and five between them read −17.6
-and −15.7 % on average in one run). The five-gauge mean read
-−11.6, −15.8, −16.2 and −19.8 % over the same four runs: the wave is about 15 % low a
-wavelength from the paddle at this resolution, and this test fails (strict expected
-failure) until the generation or the damping near the paddle is mended.
+Measured, height over target − 1 at 0.5 / 0.8 … 1.2 (mean) / 1.5 L:
+- dx = 0.01 m: −5.0 / −1.5 / −2.4 %; the five gauges −2.3 … −1.1 %.
+- dx = 0.02 m: +1 / +8.0 / +6.5 %, and a five-gauge mean of +6.8 … +9.1 % over three
+  solver settings (Jacobi or two-level preconditioner, tolerance 1e-6 or 1e-9): inside the
+  10 %, but by little, so the test runs at 0.01 m.
+With eq 11's pressure gradient inside the fluid (`pressure_solver.gradient: symmetric`,
+the default before) the wave lost about 10 % a wavelength: −12 … −20 % at dx = 0.02 m and
+−14 % at 0.01 m, the loss that `test_standing_wave.py` measures without a paddle.
 """
 
 import numpy as np
@@ -65,8 +62,6 @@ def measured_height(dx):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="the wave is about 15 % low at 0.8-1.2 L at dx = "
-                   "0.02 m (five-gauge mean -12 ... -20 % over four solver settings)")
 def test_small_wave_height_matches_the_target_a_wavelength_from_the_paddle():
-    height = measured_height(0.02)
+    height = measured_height(0.01)
     assert height == pytest.approx(HEIGHT, rel=0.10)

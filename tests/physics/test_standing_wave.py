@@ -1,0 +1,116 @@
+"""A linear standing wave in a closed tank keeps its period and its amplitude.
+
+Tank one wavelength long (L = 1.345 m for T = 1 s in d = 0.28 m, kd = 1.31), walls at both
+ends, started from a flat surface with the potential-flow velocity of the mode
+η = a cos kx sin ωt, a = 0.01 m (ka = 0.05):
+
+    u = −aω cosh kz / sinh kd · sin kx,   w = aω sinh kz / sinh kd · cos kx   (z from the bed).
+
+The measure is the mode's amplitude in the vertical velocity of all fluid particles,
+W(t) = Σ w φ / Σ φ², φ = sinh kz / sinh kd · cos kx, which linear theory gives as aω cos ωt;
+it does not depend on how a gauge reads the particles of the surface. Its first harmonic
+over each period, and the times where W changes sign, are compared with the theory.
+
+At dx = 0.02 m the kernel-corrected pressure gradient keeps W within 6 % of aω over three
+periods (1.019, 1.036, 1.054: the coarse lattice gains a little; at 0.01 m 0.996, 0.988,
+0.985 and at 0.005 m 0.994, 0.994, 0.999) and its zero crossings within 3 ms of theory. Eq 11 inside the fluid (`pressure_solver.gradient: symmetric`) lost
+8–15 % a period here and at dx = 0.01 and 0.005 m alike (0.92, 0.63, 0.65 at 0.02 m), and
+ran 4 % fast (the sixth crossing 0.11 s early): in the rows below the surface, whose kernel support the air cuts, eq 11 is
+not zero for a uniform pressure. The second test asserts that failure, so that it stays
+measured.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from isph import scene as scene_mod
+from isph.paddle import wavenumber
+from isph.particles import FLUID
+from isph.simulation import Simulation
+
+DEPTH, PERIOD, AMPLITUDE, DX = 0.28, 1.0, 0.01, 0.02
+PERIODS = 3
+
+
+def standing_wave(gradient):
+    """(t, W(t)/(aω)) of the tank's mode over three periods, sampled every step."""
+    k = wavenumber(PERIOD, DEPTH)
+    length = 2 * math.pi / k
+    omega = 2 * math.pi / PERIOD
+    t3 = 3 * DX
+    scene = scene_mod.from_dict({
+        "name": "standing_wave", "dx": DX, "duration": PERIODS * PERIOD,
+        "output_interval": PERIODS * PERIOD,
+        "domain": {"xmin": -t3, "xmax": length + t3, "zmin": -t3, "zmax": 0.6},
+        "fluid_regions": [{"box": [0.0, 0.0, length, DEPTH]}],
+        "solids": [{"polygon": [[-t3, -t3], [length + t3, -t3], [length + t3, 0.55],
+                                [length, 0.55], [length, 0.0], [0.0, 0.0], [0.0, 0.55],
+                                [-t3, 0.55]]}],
+        "pressure_solver": {"gradient": gradient},
+    })
+    sim = Simulation(scene, progress=False)
+    P = sim.particles
+    f = P.kind == FLUID
+    peak = AMPLITUDE * omega
+    P.u[f] = -peak * np.cosh(k * P.z[f]) / np.sinh(k * DEPTH) * np.sin(k * P.x[f])
+    P.w[f] = peak * np.sinh(k * P.z[f]) / np.sinh(k * DEPTH) * np.cos(k * P.x[f])
+    samples = []
+    step = sim.stepper.step
+
+    def step_and_sample(dt, moving=None):
+        out = step(dt, moving)
+        Q = sim.particles
+        q = Q.kind == FLUID
+        phi = np.sinh(k * Q.z[q]) / np.sinh(k * DEPTH) * np.cos(k * Q.x[q])
+        samples.append((sim.t + dt, float(np.sum(Q.w[q] * phi) / np.sum(phi * phi)) / peak))
+        return out
+
+    sim.stepper.step = step_and_sample
+    sim.run(_NoOutput())
+    return np.array(samples).T
+
+
+class _NoOutput:
+    def snapshot(self, t, particles, status=None):
+        pass
+
+    def gauges(self, *args, **kwargs):
+        pass
+
+
+def first_harmonic_per_period(t, w):
+    """|first harmonic| of w(t) over each whole period (t not uniformly spaced)."""
+    omega = 2 * math.pi / PERIOD
+    out = []
+    for p in range(PERIODS):
+        m = (t > p * PERIOD) & (t <= (p + 1) * PERIOD + 1e-9)
+        dt = np.diff(np.concatenate([[t[m][0] - (t[m][1] - t[m][0])], t[m]]))
+        out.append(abs(np.sum(w[m] * np.exp(-1j * omega * t[m]) * dt)) * 2 / PERIOD)
+    return np.array(out)
+
+
+def zero_crossings(t, w):
+    """Times (s) where w changes sign, interpolated linearly."""
+    i = np.flatnonzero(np.sign(w[:-1]) != np.sign(w[1:]))
+    return t[i] - w[i] * (t[i + 1] - t[i]) / (w[i + 1] - w[i])
+
+
+@pytest.mark.slow
+def test_the_standing_wave_keeps_its_amplitude_and_period():
+    t, w = standing_wave("renormalised")
+    amplitude = first_harmonic_per_period(t, w)
+    assert np.all(np.abs(amplitude - 1.0) < 0.07), amplitude
+    # W = cos ωt changes sign at T/4 + n T/2
+    crossings = zero_crossings(t, w)
+    expected = PERIOD / 4 + PERIOD / 2 * np.arange(len(crossings))
+    assert len(crossings) == 2 * PERIODS, crossings
+    assert np.max(np.abs(crossings - expected)) < 0.01, crossings - expected
+
+
+@pytest.mark.slow
+def test_eq_11_inside_the_fluid_damps_the_standing_wave():
+    t, w = standing_wave("symmetric")
+    amplitude = first_harmonic_per_period(t, w)
+    assert amplitude[-1] < 0.85, amplitude

@@ -1,0 +1,60 @@
+"""Free-surface detection at a wall's waterline: wall particles in the air do not fill the
+kernel support of the fluid beside them."""
+
+import numpy as np
+
+from isph import free_surface, operators
+from isph.neighbours import find_neighbours
+
+DX = 0.02
+H = 1.2 * DX
+
+
+def waterline(drop=0.0):
+    """Three wall columns (x = −0.05, −0.03, −0.01, up to z = 0.39) beside a fluid lattice
+    (x = 0.01 … 0.39, z = 0.01 … 0.27, lowered by ``drop``): the top fluid row at
+    z = 0.27 − drop."""
+    zw = np.arange(0.01, 0.40, DX)
+    wx, wz = np.meshgrid([-0.05, -0.03, -0.01], zw)
+    fx, fz = np.meshgrid(np.arange(0.01, 0.40, DX), np.arange(0.01, 0.28, DX) - drop)
+    x = np.concatenate([wx.ravel(), fx.ravel()])
+    z = np.concatenate([wz.ravel(), fz.ravel()])
+    fluid = np.concatenate([np.zeros(wx.size, bool), np.ones(fx.size, bool)])
+    nz = np.zeros(x.size)
+    start, index = find_neighbours(x, z, np.ones(x.size, bool), 2 * H)
+    return x, z, fluid, nz, start, index
+
+
+def test_walls_above_the_water_beside_them_are_dry():
+    x, z, fluid, nz, start, index = waterline()
+    dry = free_surface.dry_walls(~fluid, fluid, z, nz, start, index, 0.5 * DX)
+    front = ~fluid & np.isclose(x, -0.01)
+    # level with the top fluid row (0.27) and below: wet; above: dry
+    assert not np.any(dry[front & (z < 0.28)])
+    assert np.all(dry[front & (z > 0.28)])
+    assert not np.any(dry[fluid])
+    # a face that looks down (the underside of a deck) is never dry
+    down = nz.copy()
+    down[~fluid] = -1.0
+    assert not np.any(free_surface.dry_walls(~fluid, fluid, z, down, start, index, 0.5 * DX))
+
+
+def test_the_fluid_at_the_waterline_is_on_the_free_surface():
+    """The water 0.4 dx below the level of a wall particle (it falls and rises past the
+    wall's lattice as a wave runs up and down): counting the wall particles above it,
+    the corner particle read ∇·r = 1.52, interior, and got a pressure from the PPE at the
+    surface, which shot it up the wall."""
+    drop = 0.4 * DX
+    x, z, fluid, nz, start, index = waterline(drop)
+    dry = free_surface.dry_walls(~fluid, fluid, z, nz, start, index, 0.5 * DX)
+    counted = operators.position_divergence(x, z, start, index, DX * DX, H, fluid, dry)
+    everyone = operators.position_divergence(x, z, start, index, DX * DX, H, fluid,
+                                             np.zeros(x.size, bool))
+    corner = int(np.flatnonzero(fluid & np.isclose(x, 0.01) & np.isclose(z, 0.27 - drop))[0])
+    below = int(np.flatnonzero(fluid & np.isclose(x, 0.01) & np.isclose(z, 0.15 - drop))[0])
+    # the dry walls above it filled the corner particle's support: it read as interior
+    assert everyone[corner] > 1.5
+    # without them it is a surface particle (1.41; the top row away from the wall: 1.28)
+    assert counted[corner] < 1.45
+    # below the waterline the wall still counts: the fluid beside it stays interior
+    assert counted[below] > 1.9
