@@ -252,17 +252,20 @@ class ProjectionStep:
         # back layers: the pressure of their front particle plus the hydrostatic
         # difference (what the outputs show; the sums above extrapolate per pair)
         boundaries.back_layer_pressure(p_new, xs, zs, P.backing, self.rho0, gax, gaz)
-        # eq 11 on all fluid, then the kernel-corrected gradient over it on all fluid
-        # (default) or on the surface only (`pressure_solver.gradient: symmetric`); eq 11
-        # stays where a particle has too few neighbours for the correction, which happens
-        # off the surface too (fluid beside wall particles that count as air)
-        gx, gz = operators.pressure_gradient(xs, zs, p_new, rho_eff, start, index,
-                                             self.mass, self.h, fluid, extrap, self.rho0,
-                                             gax, gaz)
+        # the kernel-corrected gradient on all fluid (default), or eq 11 inside and the
+        # corrected one on the free surface only (`pressure_solver.gradient: symmetric`)
         corrected = fluid if self.renormalised else fluid & free
-        operators.pressure_gradient_renormalised(xs, zs, p_new, start, index,
-                                                 self.volume, self.h, corrected, extrap,
-                                                 self.rho0, gax, gaz, 0.1, dry, gx, gz)
+        if self.renormalised:
+            gx = np.zeros(P.n)
+            gz = np.zeros(P.n)
+        else:
+            gx, gz = operators.pressure_gradient(xs, zs, p_new, rho_eff, start, index,
+                                                 self.mass, self.h, fluid & ~free, extrap,
+                                                 self.rho0, gax, gaz)
+        operators.pressure_gradient_renormalised(xs, zs, p_new, rho_eff, start, index,
+                                                 self.mass, self.volume, self.h, corrected,
+                                                 extrap, self.rho0, gax, gaz, 0.1, dry,
+                                                 gx, gz)
         u_new = np.where(fluid, us - dt * gx, P.u)
         w_new = np.where(fluid, ws - dt * gz, P.w)
         x_new = P.x + 0.5 * dt * (P.u + u_new)

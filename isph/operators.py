@@ -135,25 +135,29 @@ def position_divergence(x, z, start, index, volume, h, fluid, dry):
 
 
 @njit(cache=True, parallel=True)
-def pressure_gradient_renormalised(x, z, p, start, index, volume, h, targets, extrap,
-                                   rho0, ax, az, min_det, ignore, gx, gz):
-    """Kernel-gradient-corrected ∇P/ρ (m/s²), overwriting (gx, gz) at ``targets``:
+def pressure_gradient_renormalised(x, z, p, rho, start, index, mass, volume, h, targets,
+                                   extrap, rho0, ax, az, min_det, ignore, gx, gz):
+    """Kernel-gradient-corrected ∇P/ρ (m/s²), written into (gx, gz) at ``targets``:
 
         ∇P_a = B_a⁻¹ Σ_b V_b (P_b − P_a) ∇_a W_ab,   B_a = Σ_b V_b ∇_a W_ab ⊗ (r_b − r_a),
 
     exact for a linear pressure even where the free surface cuts the kernel support,
     where eq 11 gives about half the gradient. Where det B_a < ``min_det`` (a particle
-    with too few neighbours: spray) eq 11's value is kept. Wall back layers (``extrap``)
-    enter with the extrapolated pressure where it is positive; where it is not, and for
-    the neighbours flagged in ``ignore`` (wall particles in the air), the wall lies above
-    the water and is left out, as the air is. The gradient is
-    divided by ρ0, not by the summation density, which the cut support lowers (to about
-    0.8 ρ0 on a flat surface) although the water there is not any lighter.
+    with too few neighbours: spray) it writes eq 11's value instead, summed in the same
+    pass (as `pressure_gradient`). Wall back layers (``extrap``) enter with the
+    extrapolated pressure where it is positive; where it is not, and for the neighbours
+    flagged in ``ignore`` (wall particles in the air), the wall lies above the water and
+    is left out of the corrected sum, as the air is. The gradient is divided by ρ0, not by
+    the summation density, which the cut support lowers (to about 0.8 ρ0 on a flat
+    surface) although the water there is not any lighter.
     """
     n = x.shape[0]
     for a in prange(n):
         if not targets[a]:
             continue
+        pa = p[a] / (rho[a] * rho[a])
+        ex = 0.0
+        ez = 0.0
         b11 = 0.0
         b12 = 0.0
         b21 = 0.0
@@ -167,14 +171,19 @@ def pressure_gradient_renormalised(x, z, p, start, index, volume, h, targets, ex
             r = math.sqrt(rx * rx + rz * rz)
             if r <= 0.0:
                 continue
+            dw = dw_dr(r, h)
             pb = p[b]
+            p11 = pb
             if extrap[b]:
                 pb = p[a] + rho0 * (ax[b] * (x[b] - x[a]) + az[b] * (z[b] - z[a]))
-                if pb < 0.0:
-                    continue
-            elif ignore[b]:
+                p11 = max(0.0, pb)
+            # eq 11's sum, for the fallback
+            f11 = mass * (pa + p11 / (rho[b] * rho[b])) * dw / r
+            ex += f11 * rx
+            ez += f11 * rz
+            if (extrap[b] and pb < 0.0) or (not extrap[b] and ignore[b]):
                 continue
-            f = volume * dw_dr(r, h) / r
+            f = volume * dw / r
             wx = f * rx
             wz = f * rz
             b11 -= wx * rx
@@ -185,6 +194,8 @@ def pressure_gradient_renormalised(x, z, p, start, index, volume, h, targets, ex
             sz += (pb - p[a]) * wz
         det = b11 * b22 - b12 * b21
         if det < min_det:
-            continue
-        gx[a] = (b22 * sx - b12 * sz) / det / rho0
-        gz[a] = (-b21 * sx + b11 * sz) / det / rho0
+            gx[a] = ex
+            gz[a] = ez
+        else:
+            gx[a] = (b22 * sx - b12 * sz) / det / rho0
+            gz[a] = (-b21 * sx + b11 * sz) / det / rho0

@@ -64,7 +64,8 @@ def test_renormalised_gradient_is_exact_on_a_cut_support(lattice):
                                          np.ones(n, bool), none, 1000.0, zeros, zeros)
     top = int(np.flatnonzero((np.abs(z) < 1e-12) & (np.abs(x) < 1e-12))[0])
     assert gz[top] == pytest.approx(-0.5 * 9.81, rel=0.02)
-    operators.pressure_gradient_renormalised(x, z, p, start, index, DX * DX, H,
+    rho = np.full(n, 1000.0)
+    operators.pressure_gradient_renormalised(x, z, p, rho, start, index, MASS, DX * DX, H,
                                              np.ones(n, bool), none, 1000.0, zeros, zeros,
                                              0.1, none, gx, gz)
     assert gz[top] == pytest.approx(-9.81, rel=1e-9)

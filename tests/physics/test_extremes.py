@@ -157,10 +157,11 @@ def test_still_water_10s_loses_nothing(still_10s):
 
 @pytest.mark.slow
 def test_still_water_10s_has_no_spurious_currents(still_10s):
-    """Measured: the largest speed is 0.07-0.17 % of √(gd) up to 7 s, 0.21 % at 8 s,
-    0.62 % at 9 s, 1.24 % at 10 s, at the free surface next to the side walls. It still
-    grows (about twofold a second after 7 s; 2 % at 11 s, 4.4 % at 13 s in the same tank
-    run longer). Before the wall particles in the air counted as air next to the surface,
+    """Measured with the kernel-corrected pressure gradient: the largest speed stays below
+    0.005 % of √(gd) (7e-6 m/s) for 10 s, and below 0.004 % for 20 s in the same tank run
+    longer. With eq 11 inside the fluid (`pressure_solver.gradient: symmetric`) it was
+    0.07-0.17 % up to 7 s, 1.24 % at 10 s, at the free surface next to the side walls, and
+    grew to 32 % at 18 s. Before the wall particles in the air counted as air next to the surface,
     the pressure they held at zero pushed the fluid at the waterline off the walls (1.5 dx
     in 6 s) and the speed was 0.9 % at 6 s, 6.2 % at 8 s, 27 % at 9 s."""
     sim, rec, _ = still_10s
@@ -169,8 +170,9 @@ def test_still_water_10s_has_no_spurious_currents(still_10s):
 
 @pytest.mark.slow
 def test_still_water_10s_surface_stays_flat(still_10s):
-    """Measured: 0.02 dx from the lowest to the highest free-surface particle at 10 s
-    (1.6 dx before the wall particles in the air counted as air)."""
+    """Measured: 0.00 dx from the lowest to the highest free-surface particle at 10 s
+    (0.02 dx with eq 11 inside the fluid; 1.6 dx before the wall particles in the air
+    counted as air)."""
     sim, _, _ = still_10s
     P = sim.particles
     top = P.z[(P.kind == FLUID) & sim.stepper.free]
@@ -268,9 +270,9 @@ def test_tiny_wave_is_stable_and_leaves_the_surface_flat(tiny_wave):
 
 @pytest.mark.slow
 def test_tiny_wave_height_is_that_of_linear_theory(tiny_wave):
-    """Measured: 0.378 mm = 0.756 H over 1.4-2.1 s, the fastest fluid 0.020 m/s (0.37 H,
-    with fluid speeds up to 0.175 m/s near the paddle, before the wall particles in the
-    air counted as air next to the surface)."""
+    """Measured: 0.542 mm = 1.085 H over 1.4-2.1 s, the fastest fluid 0.0048 m/s; with
+    eq 11 inside the fluid 0.378 mm = 0.756 H and 0.020 m/s (0.175 m/s near the paddle
+    before the wall particles in the air counted as air next to the surface)."""
     height, _ = first_harmonic_height(tiny_wave[2])
     assert abs(height / (0.01 * D) - 1) < 0.25, height / (0.01 * D)
 
