@@ -125,13 +125,17 @@ class ProjectionStep:
         P = self.particles
         start, index = find_neighbours(P.x, P.z, np.ones(P.n, bool), self.radius)
         P.rho[:] = operators.density(P.x, P.z, start, index, self.mass, self.h)
-        fluid = P.kind == FLUID
-        dry = free_surface.dry_walls(~fluid, fluid, P.z, P.nz, start, index,
-                                     0.5 * self.dx)
-        div_r = operators.position_divergence(P.x, P.z, start, index, self.volume, self.h,
-                                              fluid, dry)
+        div_r = self._position_divergence(P.x, P.z, P.kind == FLUID, start, index)
         self.free = free_surface.detect(div_r, P.rho, self.rho0, self.div_threshold,
                                         self.rho_threshold)
+
+    def _position_divergence(self, x, z, fluid, start, index):
+        """∇·r of every particle, the wall particles in the air left out of the fluid's
+        sums (`free_surface.dry_walls`)."""
+        dry = free_surface.dry_walls(~fluid, fluid, z, self.particles.nz, start, index,
+                                     0.5 * self.dx)
+        return operators.position_divergence(x, z, start, index, self.volume, self.h,
+                                             fluid, dry)
 
     def _effective_density(self, rho, fluid):
         rho_eff = rho.copy()
@@ -203,10 +207,7 @@ class ProjectionStep:
         t0 = time.perf_counter()
         rho_star = operators.density(xs, zs, start, index, self.mass, self.h)
         rho_eff = self._effective_density(rho_star, fluid)
-        dry_wall = free_surface.dry_walls(~fluid, fluid, zs, P.nz, start, index,
-                                          0.5 * self.dx)
-        div_r = operators.position_divergence(xs, zs, start, index, self.volume, self.h,
-                                              fluid, dry_wall)
+        div_r = self._position_divergence(xs, zs, fluid, start, index)
         free = free_surface.detect(div_r, rho_star, self.rho0, self.div_threshold,
                                    self.rho_threshold)
         free |= free_surface.walls_at_surface_level(~fluid, free & fluid, zs, start, index,
@@ -255,13 +256,9 @@ class ProjectionStep:
         # the kernel-corrected gradient on all fluid (default), or eq 11 inside and the
         # corrected one on the free surface only (`pressure_solver.gradient: symmetric`)
         corrected = fluid if self.renormalised else fluid & free
-        if self.renormalised:
-            gx = np.zeros(P.n)
-            gz = np.zeros(P.n)
-        else:
-            gx, gz = operators.pressure_gradient(xs, zs, p_new, rho_eff, start, index,
-                                                 self.mass, self.h, fluid & ~free, extrap,
-                                                 self.rho0, gax, gaz)
+        gx, gz = operators.pressure_gradient(xs, zs, p_new, rho_eff, start, index,
+                                             self.mass, self.h, fluid & ~corrected, extrap,
+                                             self.rho0, gax, gaz)
         operators.pressure_gradient_renormalised(xs, zs, p_new, rho_eff, start, index,
                                                  self.mass, self.volume, self.h, corrected,
                                                  extrap, self.rho0, gax, gaz, 0.1, dry,

@@ -36,6 +36,29 @@ def density(x, z, start, index, mass, h):
     return rho
 
 
+@njit(cache=True)
+def _eq11_at(a, x, z, p, rho, start, index, mass, h, extrap, rho0, ax, az):
+    """Eq 11 at one particle a, (∇P/ρ)_a in m/s², as a tuple (the sum of
+    `pressure_gradient`, and the fallback of `pressure_gradient_renormalised`)."""
+    pa = p[a] / (rho[a] * rho[a])
+    sx = 0.0
+    sz = 0.0
+    for k in range(start[a], start[a + 1]):
+        b = index[k]
+        rx = x[a] - x[b]
+        rz = z[a] - z[b]
+        r = math.sqrt(rx * rx + rz * rz)
+        if r <= 0.0:
+            continue
+        pb = p[b]
+        if extrap[b]:
+            pb = max(0.0, p[a] + rho0 * (ax[b] * (x[b] - x[a]) + az[b] * (z[b] - z[a])))
+        f = mass * (pa + pb / (rho[b] * rho[b])) * dw_dr(r, h) / r
+        sx += f * rx
+        sz += f * rz
+    return sx, sz
+
+
 @njit(cache=True, parallel=True)
 def pressure_gradient(x, z, p, rho, start, index, mass, h, targets, extrap, rho0, ax, az):
     """Eq 11 at the particles flagged in ``targets``: returns (gx, gz) = ∇P/ρ, m/s².
@@ -47,26 +70,9 @@ def pressure_gradient(x, z, p, rho, start, index, mass, h, targets, extrap, rho0
     gx = np.zeros(n)
     gz = np.zeros(n)
     for a in prange(n):
-        if not targets[a]:
-            continue
-        pa = p[a] / (rho[a] * rho[a])
-        sx = 0.0
-        sz = 0.0
-        for k in range(start[a], start[a + 1]):
-            b = index[k]
-            rx = x[a] - x[b]
-            rz = z[a] - z[b]
-            r = math.sqrt(rx * rx + rz * rz)
-            if r <= 0.0:
-                continue
-            pb = p[b]
-            if extrap[b]:
-                pb = max(0.0, p[a] + rho0 * (ax[b] * (x[b] - x[a]) + az[b] * (z[b] - z[a])))
-            f = mass * (pa + pb / (rho[b] * rho[b])) * dw_dr(r, h) / r
-            sx += f * rx
-            sz += f * rz
-        gx[a] = sx
-        gz[a] = sz
+        if targets[a]:
+            gx[a], gz[a] = _eq11_at(a, x, z, p, rho, start, index, mass, h, extrap, rho0,
+                                    ax, az)
     return gx, gz
 
 
@@ -143,21 +149,18 @@ def pressure_gradient_renormalised(x, z, p, rho, start, index, mass, volume, h, 
 
     exact for a linear pressure even where the free surface cuts the kernel support,
     where eq 11 gives about half the gradient. Where det B_a < ``min_det`` (a particle
-    with too few neighbours: spray) it writes eq 11's value instead, summed in the same
-    pass (as `pressure_gradient`). Wall back layers (``extrap``) enter with the
-    extrapolated pressure where it is positive; where it is not, and for the neighbours
-    flagged in ``ignore`` (wall particles in the air), the wall lies above the water and
-    is left out of the corrected sum, as the air is. The gradient is divided by ρ0, not by
-    the summation density, which the cut support lowers (to about 0.8 ρ0 on a flat
-    surface) although the water there is not any lighter.
+    with too few neighbours: spray) it writes eq 11's value instead (`_eq11_at`, a
+    second pass over that particle's neighbours only). Wall back layers (``extrap``)
+    enter with the extrapolated pressure where it is positive; where it is not, and for
+    the neighbours flagged in ``ignore`` (wall particles in the air), the wall lies above
+    the water and is left out of the corrected sum, as the air is. The gradient is
+    divided by ρ0, not by the summation density, which the cut support lowers (to about
+    0.8 ρ0 on a flat surface) although the water there is not any lighter.
     """
     n = x.shape[0]
     for a in prange(n):
         if not targets[a]:
             continue
-        pa = p[a] / (rho[a] * rho[a])
-        ex = 0.0
-        ez = 0.0
         b11 = 0.0
         b12 = 0.0
         b21 = 0.0
@@ -171,19 +174,14 @@ def pressure_gradient_renormalised(x, z, p, rho, start, index, mass, volume, h, 
             r = math.sqrt(rx * rx + rz * rz)
             if r <= 0.0:
                 continue
-            dw = dw_dr(r, h)
             pb = p[b]
-            p11 = pb
             if extrap[b]:
                 pb = p[a] + rho0 * (ax[b] * (x[b] - x[a]) + az[b] * (z[b] - z[a]))
-                p11 = max(0.0, pb)
-            # eq 11's sum, for the fallback
-            f11 = mass * (pa + p11 / (rho[b] * rho[b])) * dw / r
-            ex += f11 * rx
-            ez += f11 * rz
-            if (extrap[b] and pb < 0.0) or (not extrap[b] and ignore[b]):
+                if pb < 0.0:
+                    continue
+            elif ignore[b]:
                 continue
-            f = volume * dw / r
+            f = volume * dw_dr(r, h) / r
             wx = f * rx
             wz = f * rz
             b11 -= wx * rx
@@ -194,8 +192,8 @@ def pressure_gradient_renormalised(x, z, p, rho, start, index, mass, volume, h, 
             sz += (pb - p[a]) * wz
         det = b11 * b22 - b12 * b21
         if det < min_det:
-            gx[a] = ex
-            gz[a] = ez
+            gx[a], gz[a] = _eq11_at(a, x, z, p, rho, start, index, mass, h, extrap, rho0,
+                                    ax, az)
         else:
             gx[a] = (b22 * sx - b12 * sz) / det / rho0
             gz[a] = (-b21 * sx + b11 * sz) / det / rho0

@@ -89,3 +89,21 @@ def test_density_and_position_divergence_inside(lattice):
     none = np.zeros(x.shape[0], bool)
     div_r = operators.position_divergence(x, z, start, index, DX * DX, H, none, none)
     assert div_r[c] == pytest.approx(2.0, rel=0.01)
+
+
+def test_renormalised_gradient_falls_back_to_eq_11_where_b_is_singular():
+    """A pair of particles (spray): B has rank one, det B = 0, and the corrected gradient
+    writes eq 11's value, exactly the sum `pressure_gradient` gives."""
+    x, z = np.array([0.0, DX]), np.array([0.0, 0.0])
+    start, index = find_neighbours(x, z, np.ones(2, bool), 2 * H)
+    p, rho = np.array([50.0, 10.0]), np.full(2, 1000.0)
+    none, zeros, every = np.zeros(2, bool), np.zeros(2), np.ones(2, bool)
+    gx11, gz11 = operators.pressure_gradient(x, z, p, rho, start, index, MASS, H, every,
+                                             none, 1000.0, zeros, zeros)
+    gx, gz = np.full(2, np.nan), np.full(2, np.nan)
+    operators.pressure_gradient_renormalised(x, z, p, rho, start, index, MASS, DX * DX, H,
+                                             every, none, 1000.0, zeros, zeros, 0.1, none,
+                                             gx, gz)
+    assert np.all(gx11 != 0.0)
+    np.testing.assert_array_equal(gx, gx11)
+    np.testing.assert_array_equal(gz, gz11)

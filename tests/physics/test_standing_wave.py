@@ -30,6 +30,8 @@ from isph.paddle import wavenumber
 from isph.particles import FLUID
 from isph.simulation import Simulation
 
+from .recording import GaugeRecord
+
 DEPTH, PERIOD, AMPLITUDE, DX = 0.28, 1.0, 0.01, 0.02
 PERIODS = 3
 
@@ -68,16 +70,8 @@ def standing_wave(gradient):
         return out
 
     sim.stepper.step = step_and_sample
-    sim.run(_NoOutput())
+    sim.run(GaugeRecord())
     return np.array(samples).T
-
-
-class _NoOutput:
-    def snapshot(self, t, particles, status=None):
-        pass
-
-    def gauges(self, *args, **kwargs):
-        pass
 
 
 def first_harmonic_per_period(t, w):
