@@ -156,6 +156,17 @@ def pressure_gradient_renormalised(x, z, p, rho, start, index, mass, volume, h, 
     the water and is left out of the corrected sum, as the air is. The gradient is
     divided by ρ0, not by the summation density, which the cut support lowers (to about
     0.8 ρ0 on a flat surface) although the water there is not any lighter.
+
+    A pressure peak, P_a above the pressure of every neighbour, enters the sum with its
+    neighbours' largest pressure instead of its own. On a particle whose neighbours all
+    lie below it (the top of a crest that the ∇·r test left out of P = 0) the corrected
+    sum turns P_a's excess into a pull towards the neighbours: the particle is driven
+    into the fluid, the next solve answers the compression with a larger P_a, and in the
+    paper case's flume a particle near the paddle reached 2 m/s in 5 steps (at half the
+    default time step the run blew up). The limited peak no longer accelerates itself;
+    its neighbours still see P_a and are pushed apart. Where P_a is not a peak the sum is
+    unchanged: everywhere in water whose pressure grows with depth, since below every
+    fluid particle lies more fluid, a wall or the free surface's P = 0.
     """
     n = x.shape[0]
     for a in prange(n):
@@ -165,8 +176,13 @@ def pressure_gradient_renormalised(x, z, p, rho, start, index, mass, volume, h, 
         b12 = 0.0
         b21 = 0.0
         b22 = 0.0
-        sx = 0.0
+        sx = 0.0  # Σ V (P_b − P_a) ∇W over the back layers, P_b extrapolated from P_a
         sz = 0.0
+        px = 0.0  # Σ V P_b ∇W and Σ V ∇W over the others
+        pz = 0.0
+        cx = 0.0
+        cz = 0.0
+        p_max = -np.inf
         for k in range(start[a], start[a + 1]):
             b = index[k]
             rx = x[a] - x[b]
@@ -174,22 +190,32 @@ def pressure_gradient_renormalised(x, z, p, rho, start, index, mass, volume, h, 
             r = math.sqrt(rx * rx + rz * rz)
             if r <= 0.0:
                 continue
-            pb = p[b]
-            if extrap[b]:
-                pb = p[a] + rho0 * (ax[b] * (x[b] - x[a]) + az[b] * (z[b] - z[a]))
-                if pb < 0.0:
-                    continue
-            elif ignore[b]:
-                continue
             f = volume * dw_dr(r, h) / r
             wx = f * rx
             wz = f * rz
+            if extrap[b]:
+                dp = rho0 * (ax[b] * (x[b] - x[a]) + az[b] * (z[b] - z[a]))
+                if p[a] + dp < 0.0:
+                    continue
+                sx += dp * wx
+                sz += dp * wz
+            elif ignore[b]:
+                continue
+            else:
+                px += p[b] * wx
+                pz += p[b] * wz
+                cx += wx
+                cz += wz
+                p_max = max(p_max, p[b])
             b11 -= wx * rx
             b12 -= wx * rz
             b21 -= wz * rx
             b22 -= wz * rz
-            sx += (pb - p[a]) * wx
-            sz += (pb - p[a]) * wz
+        # a pressure peak (P_a above every neighbour) enters as its neighbours' largest
+        # pressure (and the back layers are extrapolated from that): see the docstring
+        p_ref = min(p[a], p_max) if p_max > -np.inf else p[a]
+        sx += px - p_ref * cx
+        sz += pz - p_ref * cz
         det = b11 * b22 - b12 * b21
         if det < min_det:
             gx[a], gz[a] = _eq11_at(a, x, z, p, rho, start, index, mass, h, extrap, rho0,

@@ -107,3 +107,42 @@ def test_renormalised_gradient_falls_back_to_eq_11_where_b_is_singular():
     assert np.all(gx11 != 0.0)
     np.testing.assert_array_equal(gx, gx11)
     np.testing.assert_array_equal(gz, gz11)
+
+
+def test_renormalised_gradient_limits_a_pressure_peak(lattice):
+    """A particle on top of a free surface (all its neighbours below it) carrying a
+    pressure above theirs: its corrected gradient is the one it would have at its
+    neighbours' largest pressure, however large the excess, so the excess cannot drive
+    it into the fluid; the particle below it still sees the excess and is pushed away
+    (downwards) the more, the larger the peak."""
+    x, z, _, _, _ = lattice
+    keep = z <= 1e-12
+    x = np.append(x[keep], 0.3 * DX)
+    z = np.append(z[keep], 0.7 * DX)
+    start, index = find_neighbours(x, z, np.ones(x.size, bool), 2 * H)
+    n = x.size
+    top, below = n - 1, int(np.argmin(x**2 + z**2))
+    rho, none, zeros = np.full(n, 1000.0), np.zeros(n, bool), np.zeros(n)
+    p = 1000.0 * 9.81 * np.maximum(-z, 0.0)
+    nb = index[start[top]:start[top + 1]]
+    p_max = p[nb].max()
+    assert np.all(z[nb] < z[top]) and p_max > 0.0
+
+    def gradient(p_top):
+        q = p.copy()
+        q[top] = p_top
+        gx, gz = np.zeros(n), np.zeros(n)
+        operators.pressure_gradient_renormalised(x, z, q, rho, start, index, MASS,
+                                                 DX * DX, H, np.ones(n, bool), none, 1000.0,
+                                                 zeros, zeros, 0.1, none, gx, gz)
+        return gx, gz
+
+    gx0, gz0 = gradient(p_max)
+    for peak in (5e3, 5e4):
+        gx, gz = gradient(peak)
+        assert gx[top] == pytest.approx(gx0[top], rel=1e-12, abs=1e-12)
+        assert gz[top] == pytest.approx(gz0[top], rel=1e-12, abs=1e-12)
+    assert gradient(5e4)[1][below] > gradient(5e3)[1][below] > gz0[below]
+    # not a peak: at zero pressure on top of the hydrostatic lattice the plain corrected
+    # sum holds, and the pressure falls upwards (∂P/∂z < 0), lifting the particle
+    assert gradient(0.0)[1][top] < 0.0
