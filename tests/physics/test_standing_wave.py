@@ -13,10 +13,11 @@ over each period, and the times where W changes sign, are compared with the theo
 
 At dx = 0.02 m the kernel-corrected pressure gradient keeps W within 6 % of aω over three
 periods (1.019, 1.036, 1.054: the coarse lattice gains a little; at 0.01 m 0.996, 0.988,
-0.985 and at 0.005 m 0.994, 0.994, 0.999) and its zero crossings within 3 ms of theory. Eq 11 inside the fluid (`pressure_solver.gradient: symmetric`) lost
-8–15 % a period here and at dx = 0.01 and 0.005 m alike (0.92, 0.63, 0.65 at 0.02 m), and
-ran 4 % fast (the sixth crossing 0.11 s early): in the rows below the surface, whose kernel support the air cuts, eq 11 is
-not zero for a uniform pressure. The second test asserts that failure, so that it stays
+0.985 and at 0.005 m 0.994, 0.994, 0.999) and its zero crossings within 3 ms of theory.
+Eq 11 inside the fluid (`pressure_solver.gradient: symmetric`) lost 8–15 % a period here
+and at dx = 0.01 and 0.005 m alike (0.92, 0.63, 0.65 at 0.02 m), and ran 4 % fast (the
+sixth crossing 0.11 s early): in the rows below the surface, whose kernel support the air
+cuts, eq 11 is not zero for a uniform pressure. The second test asserts that failure, so that it stays
 measured.
 """
 
