@@ -46,6 +46,10 @@ def no_penetration(x, z, u, w, fluid, front, nx, nz, u_wall, w_wall, start, inde
             if not front[b]:
                 continue
             d = (x[a] - x[b]) * nx[b] + (z[a] - z[b]) * nz[b]
+            # only the face the particle is at: not one it lies more than a spacing
+            # behind (the other face of a thin wall, whose front layer is within reach)
+            if d < -2.0 * gap:
+                continue
             # only walls the particle faces: it lies within one spacing of b sideways
             tx = (x[a] - x[b]) - d * nx[b]
             tz = (z[a] - z[b]) - d * nz[b]
@@ -60,6 +64,37 @@ def no_penetration(x, z, u, w, fluid, front, nx, nz, u_wall, w_wall, start, inde
                     w[a] -= vn * nz[b]
                 hit[a] = 1
     return hit.sum()
+
+
+@njit(cache=True, parallel=True)
+def submerged_walls(candidate, wet_wall, x, z, nx, nz, start, index, tolerance):
+    """True for the wall particles flagged ``candidate`` (walls outside the pressure solve
+    and not at the water's surface) that lie behind a wet wall neighbour, one in the
+    pressure solve (``wet_wall``): more than ``tolerance`` (m) behind its face along its
+    outward normal (nx, nz), and not above its level by more than ``tolerance``. They
+    are inside a wall whose face the water wets, and are extrapolated from whichever
+    particle sums over them.
+
+    Without this a particle of a wall with two faces that is nearest (its ``backing``) to
+    the dry face's front layer, or that is that front layer, was taken as dry, P = 0,
+    inside the wall: in a tank whose bed is five layers thick with its underside open, the
+    bed's middle layer sat at P = 0 two spacings below the wetted front, which pulled the
+    bed's pressure 20 % below hydrostatic and let still water fall into the corners. A dry
+    wall particle beside a wet one on the same face (the bed ahead of a surge) is not
+    behind it and stays dry, and so does a wall particle above the waterline."""
+    n = z.shape[0]
+    out = np.zeros(n, np.bool_)
+    for a in prange(n):
+        if not candidate[a]:
+            continue
+        for k in range(start[a], start[a + 1]):
+            b = index[k]
+            if not wet_wall[b] or z[b] < z[a] - tolerance:
+                continue
+            if (x[a] - x[b]) * nx[b] + (z[a] - z[b]) * nz[b] < -tolerance:
+                out[a] = True
+                break
+    return out
 
 
 def pack_polygons(polygons):

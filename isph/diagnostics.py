@@ -1,10 +1,14 @@
 """Wave gauges, pressure probes and numbers that describe the state (numpy).
 
-- `surface_elevation`: η at a gauge x, m: the top of the fluid at x (the highest fluid
-  particle within dx on each side of x, interpolated linearly to x, plus dx/2, the half
-  spacing the particle stands for); NaN where there is no fluid. Taking the highest
-  particle of a ±dx window instead would read a sloping surface high by up to slope × dx
-  (2 mm in the paper's wave at dx = 0.02 m), enough to make an absorbing paddle drift.
+- `surface_elevation`: η at a gauge x, m: on each side of x, the highest fluid particle
+  within dx that belongs to the water column, interpolated linearly to x, plus dx/2, the
+  half spacing the particle stands for; NaN where there is no fluid. The column, of the
+  particles within 2 dx of the gauge, rises from its lowest particle and ends at the first
+  vertical gap larger than 1.5 dx, so that a particle or droplet thrown off the surface
+  is not read as the surface (it gave one-sample spikes in the records). Taking the
+  highest particle of a ±dx window instead of interpolating would read a sloping surface
+  high by up to slope × dx (2 mm in the paper's wave at dx = 0.02 m), enough to make an
+  absorbing paddle drift.
 - `probe_pressure`: P at a point, Pa, by kernel interpolation over fluid particles with
   Shepard normalisation, Σ V_b P_b W / Σ V_b W; NaN where no fluid lies within 2h.
 """
@@ -23,12 +27,29 @@ def _kernel_weights(r, h):
     return out
 
 
+def _column_top(z, gap):
+    """The highest z of the run of particles that rises from the lowest one with no step
+    between neighbours larger than ``gap`` (m): the top of the water column, without the
+    spray or a detached particle above it."""
+    zs = np.sort(z)
+    breaks = np.flatnonzero(np.diff(zs) > gap)
+    return zs[breaks[0]] if breaks.size else zs[-1]
+
+
 def surface_elevation(x, z, gauge_x, dx):
-    """η (m) at each gauge position for fluid particles at (x, z)."""
+    """η (m) at each gauge position for fluid particles at (x, z): on each side of the
+    gauge, the highest particle within dx that belongs to the water column, interpolated
+    linearly to the gauge, plus dx/2. The column is that of the particles within 2 dx of
+    the gauge, rising from the lowest with no vertical gap above 1.5 dx: a particle or a
+    droplet thrown off the surface is not the surface."""
     out = np.full(len(gauge_x), np.nan)
     for i, xg in enumerate(gauge_x):
-        left = (x >= xg - dx) & (x < xg)
-        right = (x >= xg) & (x <= xg + dx)
+        near = (x >= xg - 2 * dx) & (x <= xg + 2 * dx)
+        if not np.any(near):
+            continue
+        top = _column_top(z[near], 1.5 * dx) + 1e-12
+        left = (x >= xg - dx) & (x < xg) & (z <= top)
+        right = (x >= xg) & (x <= xg + dx) & (z <= top)
         if np.any(left) and np.any(right):
             il = np.flatnonzero(left)[np.argmax(z[left])]
             ir = np.flatnonzero(right)[np.argmax(z[right])]

@@ -55,7 +55,60 @@ def build(scene):
     for the layer that faces the fluid), ``wall_backing`` (index of the front particle each
     back-layer particle takes its pressure from, -1 for front particles), ``wall_nx,
     wall_nz`` (the unit normal out of the solid), ``fluid_x, fluid_z``.
+
+    Walls are the `wall_layers` layers of lattice nodes behind every face of the solids, so
+    that fluid beside a face has its whole kernel support. A solid that ends at the
+    domain's edge continues beyond it (no face there), and a solid thinner than the layers
+    behind a face that the fluid wets is thickened on its other, dry side
+    (`thin_solid_layers`); one with fluid on both sides of it cannot be, and is refused
+    (`ThinSolidError`).
     """
+    dx = scene.dx
+    n_layers = wall_layers(dx, scene.h)
+    X, Z, solid, fluid = _nodes(scene, n_layers + 1)
+    extra, problem = thin_solid_layers(solid, fluid, n_layers)
+    if problem is not None:
+        raise ThinSolidError(_thin_solid_message(scene, X, Z, problem, n_layers))
+    block = solid | extra
+    # depth of each node below the surface of the walls, in lattice spacings
+    depth = ndimage.distance_transform_edt(block)
+    wall = block & (depth <= n_layers + 1e-9)
+    front = block & (depth < 1.5)
+    wx, wz, wfront = X[wall], Z[wall], front[wall]
+    # outward normal: down the gradient of the signed distance from the walls' surface
+    # (depth inside, minus the distance outside), lightly smoothed; across a thin wall
+    # each face's particles get their own face's normal
+    signed = depth - ndimage.distance_transform_edt(~block)
+    gz_, gx_ = np.gradient(ndimage.gaussian_filter(signed, 0.5))
+    norm = np.hypot(gx_, gz_)
+    norm[norm == 0] = 1.0
+    nx, nz = (-gx_ / norm)[wall], (-gz_ / norm)[wall]
+    backing = np.full(wx.shape[0], -1, dtype=np.int64)
+    if np.any(~wfront) and np.any(wfront):
+        backing[~wfront] = _backing(wx, wz, wfront, X[fluid], Z[fluid], dx)
+    return {
+        "wall_x": wx, "wall_z": wz, "wall_front": wfront, "wall_backing": backing,
+        "wall_nx": nx, "wall_nz": nz,
+        "fluid_x": X[fluid], "fluid_z": Z[fluid],
+    }
+
+
+class ThinSolidError(ValueError):
+    """A solid too thin for the wall layers the fluid on both of its sides needs."""
+
+
+def thin_solid_problem(scene):
+    """The one-line reason a scene's solids cannot be built (`ThinSolidError`'s), or None."""
+    n_layers = wall_layers(scene.dx, scene.h)
+    X, Z, solid, fluid = _nodes(scene, n_layers + 1)
+    _, problem = thin_solid_layers(solid, fluid, n_layers)
+    return None if problem is None else _thin_solid_message(scene, X, Z, problem, n_layers)
+
+
+def _nodes(scene, margin):
+    """The lattice over the domain and ``margin`` nodes beyond it on every side: (X, Z,
+    solid, fluid) as 2-D arrays. Beyond the domain the solids continue as they end at its
+    edge (a solid drawn to the edge has no face there) and there is no fluid."""
     dx = scene.dx
     X, Z = lattice(scene.domain, dx)
     solid = np.zeros(X.shape, dtype=bool)
@@ -65,29 +118,81 @@ def build(scene):
     for box in scene.fluid_regions:
         fluid |= points_in_box(X, Z, box)
     fluid &= ~solid
+    xs = (X[0, 0] + dx * np.arange(-margin, X.shape[1] + margin))
+    zs = (Z[0, 0] + dx * np.arange(-margin, Z.shape[0] + margin))
+    X, Z = np.meshgrid(xs, zs)
+    solid = np.pad(solid, margin, mode="edge")
+    fluid = np.pad(fluid, margin, mode="constant", constant_values=False)
+    return X, Z, solid, fluid
 
-    # depth of each solid node below the solid surface, in lattice spacings
-    depth = ndimage.distance_transform_edt(solid)
-    n_layers = wall_layers(dx, scene.h)
-    wall = solid & (depth <= n_layers + 1e-9)
-    front = solid & (depth < 1.5)
-    wx, wz, wfront = X[wall], Z[wall], front[wall]
-    # outward normal: down the gradient of the depth below the solid surface
-    smooth = ndimage.gaussian_filter(depth, 1.0)
-    gz_, gx_ = np.gradient(smooth)
-    norm = np.hypot(gx_, gz_)
-    norm[norm == 0] = 1.0
-    nx, nz = (-gx_ / norm)[wall], (-gz_ / norm)[wall]
-    backing = np.full(wx.shape[0], -1, dtype=np.int64)
-    if np.any(~wfront) and np.any(wfront):
-        idx_front = np.flatnonzero(wfront)
-        tree = cKDTree(np.column_stack([wx[idx_front], wz[idx_front]]))
-        back = np.flatnonzero(~wfront)
-        _, nearest = tree.query(np.column_stack([wx[back], wz[back]]))
-        backing[back] = idx_front[nearest]
-    return {
-        "wall_x": wx, "wall_z": wz, "wall_front": wfront, "wall_backing": backing,
-        "wall_nx": nx, "wall_nz": nz,
-        "fluid_x": X[fluid], "fluid_z": Z[fluid],
-    }
 
+def _shift(a, axis, steps):
+    """``a`` moved by ``steps`` nodes along ``axis`` (0: z, 1: x), False where it came in
+    from outside the array."""
+    out = np.zeros_like(a)
+    n = a.shape[axis]
+    if abs(steps) >= n:
+        return out
+    src = [slice(None)] * 2
+    dst = [slice(None)] * 2
+    if steps >= 0:
+        src[axis], dst[axis] = slice(0, n - steps), slice(steps, n)
+    else:
+        src[axis], dst[axis] = slice(-steps, n), slice(0, n + steps)
+    out[tuple(dst)] = a[tuple(src)]
+    return out
+
+
+def thin_solid_layers(solid, fluid, n_layers):
+    """Nodes that complete the wall layers behind faces of thin solids (2-D boolean arrays
+    of the lattice; ``n_layers`` layers behind each face).
+
+    A face node is a solid node with a fluid node beside it along a lattice axis; behind it,
+    along that axis away from the fluid, the wall needs ``n_layers`` nodes. Where the solid
+    is thinner, the nodes beyond its other face are added. Returns (added nodes, problem):
+    ``problem`` is the (row, column) of a face node whose layers would reach fluid on the
+    solid's other side, or None."""
+    added = np.zeros_like(solid)
+    for axis in (0, 1):
+        for sign in (1, -1):
+            face = solid & _shift(fluid, axis, sign)  # with fluid one node against +sign
+            for s in range(1, n_layers):
+                needed = _shift(face, axis, sign * s)
+                hit = needed & fluid
+                if np.any(hit):
+                    rows, cols = np.nonzero(face & _shift(hit, axis, -sign * s))
+                    return added, (int(rows[0]), int(cols[0]))
+                added |= needed & ~solid
+    return added, None
+
+
+def _thin_solid_message(scene, X, Z, problem, n_layers):
+    x, z = float(X[problem]), float(Z[problem])
+    name = "a solid"
+    for k, poly in enumerate(scene.solids):
+        if points_in_polygon(np.array([x]), np.array([z]), poly)[0]:
+            name = f"solids[{k}]"
+            break
+    return (f"{name}: at (x={x:.4g}, z={z:.4g}) m it is thinner than the {n_layers} layers "
+            f"of wall particles ({n_layers * scene.dx:.3g} m at dx = {scene.dx:g} m) that the "
+            f"fluid on each of its sides needs")
+
+
+def _backing(wx, wz, wfront, fluid_x, fluid_z, dx):
+    """For each back-layer wall particle, the front particle nearest to it; where fronts
+    of two faces are equally near (a layer midway through a wall), the one nearer the
+    fluid, whose face is the wetted one."""
+    idx_front = np.flatnonzero(wfront)
+    tree = cKDTree(np.column_stack([wx[idx_front], wz[idx_front]]))
+    back = np.flatnonzero(~wfront)
+    k = min(4, idx_front.size)
+    dist, near = tree.query(np.column_stack([wx[back], wz[back]]), k=k)
+    dist, near = dist.reshape(back.size, k), near.reshape(back.size, k)
+    choice = near[:, 0].copy()
+    if fluid_x.size:
+        to_fluid, _ = cKDTree(np.column_stack([fluid_x, fluid_z])).query(
+            np.column_stack([wx[idx_front], wz[idx_front]]))
+        tied = dist <= dist[:, :1] + 1e-6 * dx
+        score = np.where(tied, to_fluid[near], np.inf)
+        choice = near[np.arange(back.size), np.argmin(score, axis=1)]
+    return idx_front[choice]

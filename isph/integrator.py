@@ -35,7 +35,7 @@ from . import boundaries, free_surface, operators, pressure_poisson
 from .kernels import SUPPORT
 from .neighbours import find_neighbours
 from .particles import FLUID
-from .physics import porous, shifting, turbulence, viscosity
+from .physics import collision, porous, shifting, turbulence, viscosity
 
 # side of the two-level PPE preconditioner's coarse cells, in particle spacings: on the
 # paper case's system at t = 6.7 s it took 16 / 21 / 24 / 32 iterations at 2 / 3 / 4 / 6 dx
@@ -93,6 +93,7 @@ class ProjectionStep:
         fs = scene.section("free_surface")
         self.div_threshold = float(fs["divergence_threshold"])
         self.rho_threshold = float(fs["density_threshold"])
+        self.collision_distance = float(fs["collision_distance"]) * self.dx
         sh = scene.section("shifting")
         self.shifting = bool(sh["enabled"])
         self.shift_coefficient = float(sh["coefficient"])
@@ -113,6 +114,8 @@ class ProjectionStep:
             self.terms.append("porous_drag")
         if self.shifting:
             self.terms.append("shifting")
+        if self.collision_distance > 0.0:
+            self.terms.append("surface_collisions")
         self.timers = Timers()
         self.last_solve = pressure_poisson.SolveStats()
         self.free = np.zeros(particles.n, bool)
@@ -211,8 +214,9 @@ class ProjectionStep:
         div_r = self._position_divergence(xs, zs, fluid, start, index)
         free = free_surface.detect(div_r, rho_star, self.rho0, self.div_threshold,
                                    self.rho_threshold)
-        free |= free_surface.walls_at_surface_level(~fluid, free & fluid, zs, start, index,
-                                                    0.5 * self.dx)
+        at_surface = free_surface.walls_at_surface_level(~fluid, free & fluid, zs, start,
+                                                         index, 0.5 * self.dx)
+        free |= at_surface
         wall_front = P.ppe_wall & has_neighbour(fluid, start, index)
         unknown = ~free & (fluid | wall_front)
         # walls enter the source with the velocity they would have if gravity acted on
@@ -227,9 +231,14 @@ class ProjectionStep:
         near_surface = has_neighbour(free, start, index)
         density_term[~fluid | near_surface] = 0.0
         source = div_u / dt + self.alpha * density_term
+        # wall particles outside the solve are extrapolated behind a wetted face: back
+        # layers whose front particle is wet, and any other wall particle behind a wet
+        # one and not above it (`boundaries.submerged_walls`)
         back = P.backing >= 0
         extrap = np.zeros(P.n, bool)
         extrap[back] = unknown[P.backing[back]]
+        extrap |= boundaries.submerged_walls(~fluid & ~unknown & ~at_surface, unknown & ~fluid,
+                                             xs, zs, P.nx, P.nz, start, index, 0.5 * self.dx)
         p_known = np.where(unknown, P.p, 0.0)
         # wall particles whose pressure is zero because they stand in the air (or back
         # one that does): next to the surface they are air, not wall
@@ -237,7 +246,7 @@ class ProjectionStep:
         A, b, row = pressure_poisson.assemble(xs, zs, rho_eff, p_known, source, unknown,
                                               start, index, self.mass, self.h, extrap,
                                               self.rho0, gax, gaz, near_surface,
-                                              (0.0, self.g), dry)
+                                              (0.0, self.g), dry, ~fluid)
         T.add("ppe_assembly", time.perf_counter() - t0)
         t0 = time.perf_counter()
         sol, stats = pressure_poisson.solve(A, b, P.p[unknown], self.tolerance,
@@ -266,6 +275,12 @@ class ProjectionStep:
                                                  gx, gz)
         u_new = np.where(fluid, us - dt * gx, P.u)
         w_new = np.where(fluid, ws - dt * gz, P.w)
+        if self.collision_distance > 0.0:
+            # surface particles that the zero pressure cannot keep apart
+            du, dw = collision.collide(xs, zs, u_new, w_new, fluid, free, start, index,
+                                       self.collision_distance)
+            u_new += du
+            w_new += dw
         x_new = P.x + 0.5 * dt * (P.u + u_new)
         z_new = P.z + 0.5 * dt * (P.w + w_new)
         if moving is not None:

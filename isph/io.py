@@ -209,6 +209,10 @@ class RunWriter:
         orate = ds.createVariable("overtopping_rate", "f8", ("time",))
         orate.units = "m2 s-1"
         orate.long_name = "overtopping discharge per metre of crest"
+        ret = ds.createVariable("returned_volume", "f8", ("time",))
+        ret.units = "m2"
+        ret.long_name = ("cumulative volume of landed overtopping water pumped back into the "
+                         "flume at the paddle, per metre of crest (m3 per m)")
         self.gds = ds
         self.n_gauge_samples = 0
 
@@ -225,8 +229,10 @@ class RunWriter:
             ds.variables[name][k, :] = col
         ds.variables["status"][k, :] = status
 
-    def gauges(self, t, eta, probe_p, overtopping_volume=0.0, overtopping_rate=0.0):
-        """Append one sample of the gauges (m), probes (Pa) and overtopping at time t."""
+    def gauges(self, t, eta, probe_p, overtopping_volume=0.0, overtopping_rate=0.0,
+               returned_volume=0.0):
+        """Append one sample of the gauges (m), probes (Pa), overtopping and the volume
+        returned to the flume at time t."""
         ds = self.gds
         k = self.n_gauge_samples
         ds.variables["time"][k] = t
@@ -236,6 +242,7 @@ class RunWriter:
             ds.variables["p"][:, k] = probe_p
         ds.variables["overtopping_volume"][k] = overtopping_volume
         ds.variables["overtopping_rate"][k] = overtopping_rate
+        ds.variables["returned_volume"][k] = returned_volume
         self.n_gauge_samples += 1
 
     def checkpoint(self, state):

@@ -10,7 +10,10 @@ reaches dx/2 below its centre, and water flowing over a crest has its lowest cen
 above it, sometimes a little less where it leaves the edge.
 
 Counted particles that have landed behind the structure (landward of the line and a full
-``2·margin`` below z_min) leave the computation: `landed` says which.
+``2·margin`` below z_min) leave the computation: `landed` says which. Where the scene
+returns that water to the flume (`isph.recirculation`), a landed particle re-enters at
+the paddle and may overtop again: `release` clears its flag, and it is then counted
+again, so ``n_counted`` is the count of crossings, not of flagged ids.
 """
 
 import numpy as np
@@ -24,8 +27,8 @@ class OvertoppingCounter:
         self.z_min = float(z_min)
         self.margin = float(margin)  # m
         self.particle_volume = float(particle_volume)  # m² per particle (2-D)
-        self.counted = np.zeros(n_total, bool)         # by particle id
-        self.n_counted = 0
+        self.counted = np.zeros(n_total, bool)  # by particle id, since it last entered
+        self.n_counted = 0                      # crossings counted, cumulative
 
     @property
     def volume(self):
@@ -52,9 +55,13 @@ class OvertoppingCounter:
         z_min − 2·margin."""
         return self.counted[ids] & (x > self.x_line) & (z < self.z_min - 2.0 * self.margin)
 
+    def release(self, ids):
+        """Particles (ids) put back into the flume: they may be counted again."""
+        self.counted[ids] = False
+
     def state(self):
-        return {"overtopping_counted": self.counted.copy()}
+        return {"overtopping_counted": self.counted.copy(), "overtopping_n": self.n_counted}
 
     def restore(self, st):
         self.counted = np.array(st["overtopping_counted"], dtype=bool)
-        self.n_counted = int(np.count_nonzero(self.counted))
+        self.n_counted = int(st["overtopping_n"])

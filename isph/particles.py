@@ -58,13 +58,27 @@ class Particles:
     def n_fluid(self):
         return int(np.count_nonzero(self.kind == FLUID))
 
+    ARRAYS = ("x", "z", "u", "w", "p", "rho", "nu_t", "kind", "ids", "ppe_wall", "backing",
+              "nx", "nz")
+
     def keep(self, mask):
         """Keep only the particles where ``mask`` is True (fluid only may be dropped)."""
         if np.any(~mask & (self.kind != FLUID)):
             raise ValueError("only fluid particles can leave the computation")
-        for name in ("x", "z", "u", "w", "p", "rho", "nu_t", "kind", "ids", "ppe_wall", "backing",
-                     "nx", "nz"):
+        for name in self.ARRAYS:
             setattr(self, name, getattr(self, name)[mask])
+
+    def add_fluid(self, ids, x, z, u, w, p, rho):
+        """Append fluid particles (after all others, as set-up orders them): ids, positions
+        (m), velocities (m/s), pressure (Pa), density (kg/m³); no eddy viscosity."""
+        n = len(ids)
+        new = {"x": x, "z": z, "u": u, "w": w, "p": p, "rho": rho, "nu_t": np.zeros(n),
+               "kind": np.full(n, FLUID, np.int8), "ids": ids,
+               "ppe_wall": np.zeros(n, bool), "backing": np.full(n, -1, np.int64),
+               "nx": np.zeros(n), "nz": np.zeros(n)}
+        for name in self.ARRAYS:
+            old = getattr(self, name)
+            setattr(self, name, np.concatenate([old, np.asarray(new[name], dtype=old.dtype)]))
 
 
 def lattice_mass(rho0, dx, h):

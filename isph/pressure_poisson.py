@@ -81,7 +81,7 @@ def _count(row, start, index):
 
 @njit(cache=True, parallel=True)
 def _fill(x, z, rho, p_known, source, row, start, index, mass, h, offset, indices, data, rhs,
-          extrap, rho0, ax, az, air, gx_air, gz_air, dry):
+          extrap, rho0, ax, az, air, gx_air, gz_air, dry, consistent):
     n = x.shape[0]
     eta2 = 0.01 * h * h
     for a in prange(n):
@@ -93,7 +93,7 @@ def _fill(x, z, rho, p_known, source, row, start, index, mass, h, offset, indice
         pos = diag_pos + 1
         diag = 0.0
         b_rhs = -source[a]
-        mx = 0.0  # Σ_b k_ab (r_a − r_b), for the air part of the support below
+        mx = 0.0  # Σ_b k_ab (r_a − r_b) over the support present, for the correction below
         mz = 0.0
         for k in range(start[a], start[a + 1]):
             b = index[k]
@@ -120,10 +120,13 @@ def _fill(x, z, rho, p_known, source, row, start, index, mass, h, offset, indice
                 pos += 1
             else:
                 b_rhs += kab * p_known[b]
-        if air[a]:
-            # the part of the kernel support in the air: its neighbours take the
-            # hydrostatic extrapolation P_a + ρ0 g·(r_b − r_a), and for a full support
-            # Σ_b k_ab (r_b − r_a) = 0, so the missing sum is −Σ_present k_ab (r_b − r_a)
+        if air[a] or consistent[a]:
+            # hydrostatic consistency: a field with the hydrostatic gradient ρ0 g gives
+            # Σ_b k_ab (P_a − P_b) = ρ0 g·Σ_b k_ab (r_a − r_b) over the support present,
+            # not zero where the air cuts the support (rows next to the surface, whose
+            # missing neighbours are thus extrapolated hydrostatically) nor where the
+            # particles beside a wall are disordered; on the right-hand side, hydrostatic
+            # pressure is an exact solution of the row
             b_rhs += rho0 * (gx_air * mx + gz_air * mz)
         if diag <= 0.0:
             # nothing but air (dry walls count as air here) within the kernel's reach:
@@ -144,7 +147,8 @@ def row_numbers(unknown):
 
 
 def assemble(x, z, rho, p_known, source, unknown, start, index, mass, h, extrap=None,
-             rho0=1000.0, ax=None, az=None, air=None, g_air=(0.0, 0.0), dry=None):
+             rho0=1000.0, ax=None, az=None, air=None, g_air=(0.0, 0.0), dry=None,
+             consistent=None):
     """The PPE as a CSR matrix A (SPD) and right-hand side b: A P = b on the unknowns.
 
     ``rho``: density per particle used in eq 14 (kg/m³); ``p_known``: pressure of the
@@ -153,15 +157,25 @@ def assemble(x, z, rho, p_known, source, unknown, start, index, mass, h, extrap=
     the row of each particle a, the pressure max(0, P_a + ρ0 (g − a_b)·(r_b − r_a)),
     (ax, az) = g − a_b per particle (m/s²): the wall condition ∂P/∂n = ρ0 (g − a_w)·n
     without lag and keeping A symmetric; the floor at zero keeps a wall above the
-    waterline from sucking the fluid up. Rows flagged in ``air`` (next to the free
-    surface) have part of their kernel support in the air; those missing neighbours take
-    the hydrostatic extrapolation P_a + ρ0 g_air·(r_b − r_a), g_air (m/s²) the gravity
-    vector, so that a still surface has an exactly hydrostatic solution (without it the
-    cut support lowers the pressure below the surface by about ρ0 g dx/6). Neighbours
-    flagged in ``dry`` (wall particles in the air, whose known pressure is zero) are left
-    out of the ``air`` rows and so extrapolated as air: at P = 0 they would stand above
-    the hydrostatic line and push the fluid at a wall's waterline off the wall.
-    Returns (A, b, row).
+    waterline from sucking the fluid up.
+
+    Rows flagged in ``air`` (next to the free surface) and in ``consistent`` (the walls')
+    are made exact for hydrostatic pressure, whose gradient is ρ0 g_air (g_air, m/s², the
+    gravity vector): the operator applied to such a field over the support present,
+    ρ0 g_air·Σ_b k_ab (r_a − r_b), goes to the right-hand side. Next to the surface this
+    is the hydrostatic extrapolation of the part of the support that lies in the air
+    (without it the cut support lowers the pressure below the surface by about
+    ρ0 g dx/6). In a wall's rows it removes what the disorder of the fluid beside the
+    wall makes of the hydrostatic field: left in, it drove a mode that grew from round-off
+    to 14 % of √(g d) in 10 s of still water in a tank whose bed was five layers thick
+    (with a bed three layers thick, whose rows happened to be flagged next to the surface
+    through its open underside, the same tank stayed still). In the fluid's own rows the
+    term is left out: there, in a surge striking a wall, it tripled the peak pressure on
+    the wall (18 kPa against 6 kPa), the disordered support's moment being no measure of
+    a hydrostatic field in an impact. Neighbours flagged in ``dry`` (wall particles in the
+    air, whose known pressure is zero) are left out of the ``air`` rows and so
+    extrapolated as air: at P = 0 they would stand above the hydrostatic line and push
+    the fluid at a wall's waterline off the wall. Returns (A, b, row).
     """
     row = row_numbers(unknown)
     nnz = _count(row, start, index)
@@ -180,8 +194,10 @@ def assemble(x, z, rho, p_known, source, unknown, start, index, mass, h, extrap=
         air = np.zeros(n, np.bool_)
     if dry is None:
         dry = np.zeros(n, np.bool_)
+    if consistent is None:
+        consistent = np.zeros(n, np.bool_)
     _fill(x, z, rho, p_known, source, row, start, index, mass, h, offset, indices, data, rhs,
-          extrap, rho0, ax, az, air, float(g_air[0]), float(g_air[1]), dry)
+          extrap, rho0, ax, az, air, float(g_air[0]), float(g_air[1]), dry, consistent)
     indptr = np.concatenate(([0], offset[1:][unknown]))
     A = sp.csr_matrix((data, indices, indptr), shape=(m, m))
     A.has_sorted_indices = False  # each row: the diagonal, then the neighbour-list order

@@ -143,6 +143,9 @@ def _check_consistency(d):
     ot = d.get("overtopping")
     if ot and not dom["xmin"] < ot["x"] < dom["xmax"]:
         raise SceneError(f"overtopping.x: {ot['x']} lies outside the domain")
+    if ot and ot["return"] == "recirculate" and not pad:
+        raise SceneError("overtopping.return: recirculate needs a paddle (the water is "
+                         "pumped back through the paddle's face)")
 
 
 def _paddle_excursion(pad, g):
@@ -152,7 +155,8 @@ def _paddle_excursion(pad, g):
     from .paddle import Paddle
 
     paddle = Paddle(pad["x"], pad["height"], pad["period"], pad["depth"],
-                    stroke=pad.get("stroke"), ramp_periods=pad["ramp_periods"], g=g)
+                    stroke=pad.get("stroke"), ramp_periods=pad["ramp_periods"], g=g,
+                    order=_paddle_order(pad, g))
     n = int(min(20000, max(256, 64 * (pad["ramp_periods"] + 1))))
     t = np.linspace(0.0, paddle.ramp + paddle.period, n)
     x = np.array([paddle.target_position(ti) for ti in t])
@@ -177,8 +181,8 @@ def _check_paddle_travel(pad, d, mid_depth, solids):
     if "stroke" in pad:
         what = f"paddle.stroke: {pad['stroke']} m moves"
     else:
-        what = (f"paddle.height: {pad['height']} m needs a stroke of {stroke:.3g} m (linear "
-                f"wavemaker theory), which moves")
+        what = (f"paddle.height: {pad['height']} m needs a stroke of {stroke:.3g} m "
+                f"(wavemaker theory of order {_paddle_order(pad, g)}), which moves")
     dom, dx = d["domain"], d["dx"]
     if lo < dom["xmin"] + 0.5 * dx:  # the fluid following the face must stay inside
         raise SceneError(f"{what} the paddle's face back to x = {lo:.3g} m, less than half "
@@ -287,7 +291,33 @@ def from_dict(data, source="<dict>"):
         raise SceneError(_message(errors[0]))
     _fill_defaults(SCHEMA, data)
     _check_consistency(data)
-    return Scene(data=data, source=source)
+    _fill_paddle_order(data)
+    scene = Scene(data=data, source=source)
+    from .geometry import thin_solid_problem
+
+    problem = thin_solid_problem(scene)
+    if problem is not None:
+        raise SceneError(problem)
+    return scene
+
+
+def _paddle_order(pad, g):
+    """The paddle's ``order``, or where the scene gives none: 2 for a wave whose Ursell
+    number exceeds `isph.paddle.SECOND_ORDER_URSELL`, 1 for a smaller one and for a paddle
+    driven by its ``stroke`` (the motion the user gave is not changed unasked)."""
+    from .paddle import default_order
+
+    if "order" in pad:
+        return int(pad["order"])
+    if "stroke" in pad:
+        return 1
+    return default_order(pad["height"], pad["period"], pad["depth"], g)
+
+
+def _fill_paddle_order(d):
+    pad = d.get("paddle")
+    if pad:
+        pad["order"] = _paddle_order(pad, abs(float(d["gravity"])))
 
 
 def load(path):

@@ -30,6 +30,7 @@ from .overtopping import OvertoppingCounter
 from .paddle import Paddle
 from .particles import (ACTIVE, FLUID, LEFT_DOMAIN, OVERTOPPED, PADDLE, from_scene,
                         paddle_column)
+from .recirculation import ReturnFlow
 from .timestep import stable_dt
 
 log = logging.getLogger("isph")
@@ -124,10 +125,12 @@ class Simulation:
         if pad:
             P = self.particles
             f = P.kind == FLUID
-            _, _, _, _, _, self.still_water_level = paddle_column(scene, P.x[f], P.z[f])
+            _, _, _, _, self.paddle_bed, self.still_water_level = paddle_column(
+                scene, P.x[f], P.z[f])
             self.paddle = Paddle(pad["x"], pad["height"], pad["period"], pad["depth"],
                                  stroke=pad.get("stroke"), ramp_periods=pad["ramp_periods"],
-                                 absorbing=pad["absorbing"], g=scene.gravity)
+                                 absorbing=pad["absorbing"], g=scene.gravity,
+                                 order=pad["order"])
         self.probes = scene.section("probes")
         self.overtopping = None
         ot = scene.section("overtopping")
@@ -135,6 +138,10 @@ class Simulation:
             P = self.particles
             self.overtopping = OvertoppingCounter(ot["x"], ot["z_min"], P.mass / scene.rho0,
                                                   P.n_total, margin=0.5 * scene.dx)
+        # the return of landed water through the paddle face (overtopping.return)
+        self.returns = None
+        if ot and ot["return"] == "recirculate":
+            self.returns = ReturnFlow(self.particles.mass / scene.rho0, self.paddle.period)
         self.last_gauge_volume = 0.0  # overtopping volume at the previous gauge sample
         self.last_gauge_t = 0.0
         # the bodies fluid must not be found deep inside (guard): the solids, then the
@@ -172,15 +179,17 @@ class Simulation:
         return z - self.still_water_level
 
     def overtopping_sample(self):
-        """Cumulative overtopping volume (m²) and the mean rate (m²/s) since the last
-        gauge sample; zeros for a scene without an overtopping line."""
+        """Cumulative overtopping volume (m²), the mean rate (m²/s) since the last gauge
+        sample and the cumulative volume returned to the flume (m²); zeros for a scene
+        without an overtopping line (or without a return)."""
         if self.overtopping is None:
-            return 0.0, 0.0
+            return 0.0, 0.0, 0.0
         v = self.overtopping.volume
         span = self.t - self.last_gauge_t
         rate = (v - self.last_gauge_volume) / span if span > 0 else 0.0
         self.last_gauge_volume, self.last_gauge_t = v, self.t
-        return v, rate
+        returned = self.returns.returned_volume if self.returns is not None else 0.0
+        return v, rate, returned
 
     def status_by_id(self):
         """Status flag per particle id (ACTIVE, OVERTOPPED, LEFT_DOMAIN) for the outputs:
@@ -192,16 +201,24 @@ class Simulation:
         return st
 
     def _move_paddle(self, dt):
+        """The paddle's motion over the step (its stage timer ``paddle``: the target
+        motion, the absorption's face gauge and the return flow's inflow)."""
         if self.paddle is None:
             return None
+        t0 = time.perf_counter()
         eta = None
-        if self.paddle.absorbing:
-            t0 = time.perf_counter()
+        inflow = 0.0
+        if self.paddle.absorbing or self.returns is not None:
             eta = self.paddle_face_eta()
-            self.stepper.timers.add("paddle_absorption", time.perf_counter() - t0)
-        disp, u_new, a = self.paddle.advance(self.t, dt, eta)
+        if self.returns is not None:
+            depth = self.still_water_level - self.paddle_bed + (eta if np.isfinite(eta)
+                                                                else 0.0)
+            inflow = self.returns.pump(dt, depth)
+        disp, u_new, a = self.paddle.advance(self.t, dt, eta if self.paddle.absorbing
+                                             else None, inflow)
         # the mask is of the particles as they stand (fluid removal keeps paddle order)
         mask = self.particles.kind == PADDLE
+        self.stepper.timers.add("paddle", time.perf_counter() - t0)
         return mask, disp, u_new, a
 
     def _count_overtopping(self, x_old, z_old):
@@ -231,9 +248,39 @@ class Simulation:
         if np.any(out) or np.any(landed):
             self.left_domain.extend(P.ids[out].tolist())
             self.landed.extend(P.ids[landed].tolist())
+            if self.returns is not None:
+                self.returns.land(P.ids[landed])
             keep = ~(out | landed)
             P.keep(keep)
             self.stepper.free = self.stepper.free[keep]
+
+    def _return_water(self):
+        """Once the return flow has moved the paddle a spacing forward, put a column of
+        landed particles in the spacing in front of it, where its front layer stood, up
+        to the level of the water beside it, and step the paddle back (`isph.recirculation`).
+        Waits while fewer landed particles than the column needs are in the pipe."""
+        dx = self.scene.dx
+        if self.paddle.offset < dx:
+            return
+        t0 = time.perf_counter()
+        P = self.particles
+        fluid = P.kind == FLUID
+        face = self.paddle.x
+        beside = fluid & (P.x >= face) & (P.x < face + 1.5 * dx)
+        if not np.any(beside):
+            return
+        top = P.z[beside].max()
+        slots = np.flatnonzero((P.kind == PADDLE) & P.ppe_wall & (P.z <= top + 0.5 * dx))
+        ids = self.returns.take_ids(slots.size)
+        if ids is None:
+            return
+        self.overtopping.release(ids)
+        P.add_fluid(ids, P.x[slots], P.z[slots], np.full(slots.size, self.paddle.u),
+                    np.zeros(slots.size), P.p[slots], np.full(slots.size, self.scene.rho0))
+        self.stepper.free = np.concatenate([self.stepper.free, np.zeros(slots.size, bool)])
+        P.x[P.kind == PADDLE] -= dx
+        self.paddle.step_back(dx)
+        self.stepper.timers.add("paddle", time.perf_counter() - t0)
 
     def _bodies(self):
         """Vertices of the bodies for `boundaries.first_inside`: the solids' polygons, and
@@ -323,6 +370,8 @@ class Simulation:
         self.dt_sum += dt
         self.dt_min = min(self.dt_min, self.stable_dt_now)
         self._remove_escaped(x_old, z_old)
+        if self.returns is not None:
+            self._return_water()
         self._check_state()
 
     def run(self, writer=None, checkpoint=None, checkpoint_wall_s=120.0):
@@ -403,9 +452,12 @@ class Simulation:
             timer_values=np.array(list(self.stepper.timers.values()), dtype=float),
         )
         if self.paddle is not None:
-            st.update(paddle_x=self.paddle.x, paddle_u=self.paddle.u)
+            st.update(paddle_x=self.paddle.x, paddle_u=self.paddle.u,
+                      paddle_offset=self.paddle.offset)
         if self.overtopping is not None:
             st.update(self.overtopping.state())
+        if self.returns is not None:
+            st.update(self.returns.state())
         return st
 
     def restore(self, st):
@@ -437,8 +489,11 @@ class Simulation:
         if self.paddle is not None:
             self.paddle.x = float(st["paddle_x"])
             self.paddle.u = float(st["paddle_u"])
+            self.paddle.offset = float(st["paddle_offset"])
         if self.overtopping is not None:
             self.overtopping.restore(st)
+        if self.returns is not None:
+            self.returns.restore(st)
 
     def metadata(self):
         """What the run did, for the outputs' global attributes."""
@@ -455,4 +510,10 @@ class Simulation:
             "particles_overtopped": self.overtopping.n_counted if self.overtopping else 0,
             "overtopping_volume_m2": self.overtopping.volume if self.overtopping else 0.0,
             "wall_guard_corrections": int(self.stepper.wall_hits),
+            "overtopping_return": (self.scene.data["overtopping"]["return"]
+                                   if self.overtopping else "none"),
+            "particles_landed": len(self.landed),
+            "particles_returned": self.returns.n_inserted if self.returns else 0,
+            "returned_volume_m2": self.returns.returned_volume if self.returns else 0.0,
+            "return_pipe_volume_m2": self.returns.pipe_volume if self.returns else 0.0,
         }

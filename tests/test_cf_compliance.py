@@ -12,11 +12,12 @@ from isph import __version__, cli, io
 
 CHECK = "cf:1.10"
 # what the checker still says about gauges.nc, all medium priority: the overtopping records
-# are one series per run (no gauge dimension), which §9.1 reads as points of a timeSeries
+# and the volume returned to the flume are one series per run (no gauge dimension), which §9.1 reads as points of a timeSeries
 GAUGES_MEDIUM = {
     "§9.1 Features and feature types": [
         "overtopping_volume is not a timeseries, it is detected as a point",
         "overtopping_rate is not a timeseries, it is detected as a point",
+        "returned_volume is not a timeseries, it is detected as a point",
     ],
 }
 

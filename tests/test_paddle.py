@@ -98,3 +98,105 @@ def test_gauge_reads_a_sloping_surface_without_bias():
     gauges = [0.25, 0.5, 0.731]
     np.testing.assert_allclose(surface_elevation(x, z, gauges, dx),
                                0.3 + 0.09 * np.array(gauges), atol=1e-12)
+
+
+# --- second order ---------------------------------------------------------------------
+
+def _dispersion_by_bisection(omega, depth, g=9.81):
+    """k of ω² = g k tanh kd by bisection (independent of isph.paddle's Newton)."""
+    lo, hi = 1e-9, 1e4
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if g * mid * math.tanh(mid * depth) > omega * omega:
+            hi = mid
+        else:
+            lo = mid
+    return 0.5 * (lo + hi)
+
+
+@pytest.mark.parametrize("kd", [0.5, 0.84, 1.3, 2.5])
+def test_second_order_motion_is_madsens_transfer_function(kd):
+    """Madsen (1971), in the form of Altomare et al. (2017, eq 9) for a piston:
+    X₂ = H²/(32 d) (3 cosh kd / sinh³ kd − 2/m₁) sin 2ωt, m₁ = 2 sinh² kd / (sinh kd
+    cosh kd + kd), computed here from the dispersion relation solved by bisection; the
+    paddle's amplitude and its bound-harmonic target (Stokes: H²k cosh kd (2 + cosh 2kd)
+    / (16 sinh³ kd)) agree to 1e-9."""
+    from isph.paddle import bound_second_harmonic, second_order_stroke
+
+    depth, height, g = 0.28, 0.05, 9.81
+    k = kd / depth
+    omega = math.sqrt(g * k * math.tanh(kd))
+    period = 2 * math.pi / omega
+    assert _dispersion_by_bisection(omega, depth, g) == pytest.approx(k, rel=1e-12)
+    sh, ch = math.sinh(kd), math.cosh(kd)
+    m1 = 2 * sh * sh / (sh * ch + kd)
+    a2 = height ** 2 / (32 * depth) * (3 * ch / sh ** 3 - 2 / m1)
+    assert second_order_stroke(height, period, depth, g) == pytest.approx(a2, rel=1e-9)
+    bound = height ** 2 * k * ch * (2 + math.cosh(2 * kd)) / (16 * sh ** 3)
+    assert bound_second_harmonic(height, period, depth, g) == pytest.approx(bound, rel=1e-9)
+    # the paddle moves with it, ramped in squared: after the ramp X = X₁ + A₂ sin 2ωt
+    p = Paddle(0.0, height, period, depth, ramp_periods=2, order=2, g=g)
+    first = Paddle(0.0, height, period, depth, ramp_periods=2, order=1, g=g)
+    for t in (2.5 * period, 3.1 * period, 4.77 * period):
+        assert p.target_position(t) - first.target_position(t) == pytest.approx(
+            a2 * math.sin(2 * omega * t), abs=1e-12)
+        assert p.target_eta(t) - first.target_eta(t) == pytest.approx(
+            bound * math.cos(2 * omega * t), abs=1e-12)
+
+
+def test_second_order_velocity_is_the_derivative_of_the_position():
+    p = Paddle(-5.12, 0.105, 1.4, 0.28, ramp_periods=2, order=2)
+    h = 1e-6
+    for t in (0.3, 1.4, 2.7, 2.8, 5.05):
+        numeric = (p.target_position(t + h) - p.target_position(t - h)) / (2 * h)
+        assert p.target_velocity(t) == pytest.approx(numeric, abs=1e-8)
+
+
+def test_the_default_order_follows_the_ursell_number():
+    """Ursell H L²/d³ (linear L): the paper's wave 21 → order 2; the small wave of the
+    wave-height test (H = 0.04 m, T = 1 s, d = 0.28 m) 3.3 → order 1; a stroke given by
+    the scene keeps its first-order motion; a bad order is refused naming the field."""
+    from isph.paddle import SECOND_ORDER_URSELL, ursell_number
+
+    assert ursell_number(0.105, 1.4, 0.28) == pytest.approx(21.03, abs=0.01)
+    assert ursell_number(0.04, 1.0, 0.28) == pytest.approx(3.31, abs=0.01)
+    assert SECOND_ORDER_URSELL == 5.0
+    d = flume().data
+    assert d["paddle"]["order"] == 2
+    small = copy_with_paddle(d, height=0.04, period=1.0)
+    assert scene_mod.from_dict(small).data["paddle"]["order"] == 1
+    stroked = copy_with_paddle(d, stroke=0.126)
+    assert scene_mod.from_dict(stroked).data["paddle"]["order"] == 1
+    with pytest.raises(scene_mod.SceneError) as err:
+        scene_mod.from_dict(copy_with_paddle(d, order=3))
+    assert str(err.value) == "paddle.order: 3 is not one of [1, 2]"
+
+
+def copy_with_paddle(data, **paddle):
+    import copy
+
+    d = copy.deepcopy(data)
+    d["paddle"].pop("order")
+    d["paddle"].update(paddle)
+    return d
+
+
+def test_gauge_ignores_a_particle_thrown_off_the_surface():
+    """Columns of particles under a flat surface η = 0.3 m, and above them a detached
+    particle 3 dx up and a droplet of two particles 2.5 dx up: the gauge reads the
+    surface, not the spray (which gave one-sample spikes in the records)."""
+    from isph.diagnostics import surface_elevation
+
+    dx = 0.02
+    cols = np.arange(0.0, 1.0, dx) + 0.01
+    x = np.repeat(cols, 10)
+    z = (0.3 - 0.5 * dx - dx * np.arange(10)[None, :] + 0 * cols[:, None]).ravel()
+    spray_x = np.array([0.251, 0.731, 0.745])
+    spray_z = np.array([0.29 + 3 * dx, 0.29 + 2.5 * dx, 0.29 + 2.5 * dx + 0.6 * dx])
+    eta = surface_elevation(np.concatenate([x, spray_x]), np.concatenate([z, spray_z]),
+                            [0.25, 0.74], dx)
+    np.testing.assert_allclose(eta, 0.3, atol=1e-12)
+    # a crest a spacing above its neighbours is still read: no gap above 2 dx
+    z_crest = z.copy()
+    z_crest[np.isclose(x, 0.25) & np.isclose(z, 0.29)] += dx
+    assert surface_elevation(x, z_crest, [0.25], dx)[0] > 0.3 + 0.5 * dx

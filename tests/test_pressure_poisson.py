@@ -147,3 +147,29 @@ def test_the_coarse_grid_cuts_the_iterations_in_a_long_flume():
     exact = 1000.0 * 9.81 * -z[unknown]
     for P in (P1, P2):
         assert np.abs(P - exact).max() < 1e-5 * exact.max()
+
+
+def test_hydrostatic_pressure_solves_every_row_of_a_disordered_set_exactly():
+    """Particles jittered by up to 0.3 dx, the outer ring known at the hydrostatic
+    pressure P = ρ0 |g| (z_ref − z), no source: in rows made consistent (the walls' and
+    those next to the surface) the solution is that hydrostatic field to round-off. Without the right-hand side's hydrostatic term, the disorder
+    alone makes a source of order ρ0 g times the support's first moment (here the
+    pressure then misses the hydrostatic one by up to 36 Pa, 3.7 mm of head)."""
+    x, z, start, index = lattice(jitter=0.3, seed=4)
+    n = x.size
+    rho0, g = 1000.0, -9.81
+    hydro = rho0 * abs(g) * (0.2 - z)
+    unknown = np.hypot(x, z) < 0.07
+    p_known = np.where(unknown, 0.0, hydro)
+    everywhere = np.ones(n, bool)
+    A, b, row = assemble(x, z, np.full(n, rho0), p_known, np.zeros(n), unknown, start,
+                         index, rho0 * DX * DX, H, rho0=rho0, g_air=(0.0, g),
+                         consistent=everywhere)
+    np.testing.assert_allclose(A @ hydro[unknown], b, rtol=1e-12, atol=1e-9 * abs(b).max())
+    P, stats = solve(A, b, np.zeros(A.shape[0]), tolerance=1e-12)
+    np.testing.assert_allclose(P, hydro[unknown], rtol=1e-9)
+    # the same rows without the consistency term miss it
+    A0, b0, _ = assemble(x, z, np.full(n, rho0), p_known, np.zeros(n), unknown, start,
+                         index, rho0 * DX * DX, H, rho0=rho0, g_air=(0.0, g))
+    P0, _ = solve(A0, b0, np.zeros(A0.shape[0]), tolerance=1e-12)
+    assert np.abs(P0 - hydro[unknown]).max() > 1.0

@@ -82,7 +82,8 @@ def test_geometry_errors_name_the_field(tank_scene, change, message):
 
 def test_a_closed_polygon_with_its_first_point_repeated_is_accepted(tank_scene):
     d = tank_scene()
-    d["solids"].append({"polygon": [[0.4, 0.0], [0.6, 0.0], [0.6, 0.1], [0.4, 0.0]]})
+    d["solids"].append({"polygon": [[0.4, 0.0], [0.6, 0.0], [0.6, 0.12], [0.4, 0.12],
+                                   [0.4, 0.0]]})
     assert len(scene.from_dict(d).solids) == 2
 
 
@@ -113,9 +114,9 @@ def test_the_paddle_may_travel_up_to_the_wall_behind_it(tank_scene):
      "paddle.stroke: 0.2 m moves the paddle's face forward to x = 1 m, within a spacing "
      "of the fluid's far end (x = 1.0 m)"),
     (lambda d: d["paddle"].pop("stroke") and d["paddle"].update(height=0.5),
-     "paddle.height: 0.5 m needs a stroke of 0.385 m (linear wavemaker theory), which moves "
-     "the paddle's face back to x = -0.0924 m, less than half a spacing inside the domain "
-     "(xmin = -0.06 m)"),
+     "paddle.height: 0.5 m needs a stroke of 0.385 m (wavemaker theory of order 2), which "
+     "moves the paddle's face back to x = -0.0945 m, less than half a spacing inside the "
+     "domain (xmin = -0.06 m)"),
     (lambda d: d.update(gravity=0.0),
      "gravity: 0 leaves the paddle's wave undefined (linear wavemaker theory needs gravity)"),
 ])

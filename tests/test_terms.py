@@ -10,7 +10,7 @@ from isph.simulation import Simulation
 PATCHED = [(integrator.porous, "drag_rates"), (integrator.porous, "apply_drag"),
            (integrator.turbulence, "sps_acceleration"),
            (integrator.viscosity, "viscous_acceleration"),
-           (integrator.shifting, "shift")]
+           (integrator.shifting, "shift"), (integrator.collision, "collide")]
 
 
 @pytest.fixture
@@ -50,12 +50,14 @@ def test_declared_terms_run_and_are_timed(tank_scene, calls):
     zone = [[0.0, 0.0], [0.1, 0.0], [0.1, 0.1], [0.0, 0.1]]
     scene = scene_mod.from_dict(tank_scene(
         width=0.3, depth=0.2, dx=0.02, physics={"turbulence": "sps"},
-        porous=[{"polygon": zone, "drag_coefficient": 1.25}]))
+        porous=[{"polygon": zone, "drag_coefficient": 1.25}],
+        free_surface={"collision_distance": 0.5}))
     sim = run_steps(scene)
     assert calls == {"drag_rates": 3, "apply_drag": 3, "sps_acceleration": 3,
-                     "viscous_acceleration": 3, "shift": 3}
+                     "viscous_acceleration": 3, "shift": 3, "collide": 3}
     assert sim.stepper.terms == ["gravity", "pressure_projection", "laminar_viscosity",
-                                 "sps_turbulence", "porous_drag", "shifting"]
+                                 "sps_turbulence", "porous_drag", "shifting",
+                                 "surface_collisions"]
     for term in ("laminar_viscosity", "sps_turbulence", "porous_drag", "shifting"):
         assert sim.stepper.timers[term] > 0.0
     meta = sim.metadata()

@@ -14,17 +14,27 @@ fluid_regions:
 solids:
   - polygon: [[-5.3, -0.35], [0.7, -0.35], [0.7, -0.28], [-5.3, -0.28]]   # flume bed
   - polygon: [[0.0, -0.28], [0.18, -0.28], [0.18, 0.02], [0.0, 0.02]]     # caisson 0.18 x 0.30 m, crest +0.02 m
-# the paper's wave: regular, T = 1.4 s, H = 0.105 m, absorbing piston paddle
-paddle: {x: -5.12, height: 0.105, period: 1.4, depth: 0.28, ramp_periods: 2, absorbing: true}
+# the paper's wave: regular, T = 1.4 s, H = 0.105 m (Ursell number 21: second-order
+# paddle motion, the default above 5), absorbing piston paddle
+paddle: {x: -5.12, height: 0.105, period: 1.4, depth: 0.28, ramp_periods: 2, absorbing: true,
+         order: 2}
 gauges:
-  - {name: g-4.0, x: -4.0}
+  - {name: g-4.0, x: -4.0, group: level}   # the mean water level, far from the structure
   - {name: g-2.0, x: -2.0}
   - {name: g-1.0, x: -1.0}
   - {name: g-0.5, x: -0.5}
+  # in front of the toe (x = -0.5 m): incident and reflected waves by least squares
+  - {name: toe-1.4, x: -1.4, group: toe}
+  - {name: toe-1.1, x: -1.1, group: toe}
+  - {name: toe-0.8, x: -0.8, group: toe}
 probes:                      # on the caisson's front wall, half a spacing in front of it
   - {name: wall_z-0.2, x: -0.005, z: -0.2}
   - {name: wall_z-0.1, x: -0.005, z: -0.1}
   - {name: wall_z0.0, x: -0.005, z: 0.0}
-# water crossing the vertical through the caisson's rear crest edge above the crest overtops
-overtopping: {x: 0.18, z_min: 0.02}
+# water crossing the vertical through the caisson's rear crest edge above the crest overtops;
+# once landed behind the caisson it is pumped back through the paddle face, so that the
+# flume keeps its still-water level (and the design its freeboard)
+overtopping: {x: 0.18, z_min: 0.02, return: recirculate}
 physics: {turbulence: sps, smagorinsky: 0.1}
+# surface particles closer than half a spacing stop approaching (docs/method.md, free surface)
+free_surface: {collision_distance: 0.5}

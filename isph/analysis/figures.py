@@ -405,3 +405,51 @@ def plot_probes(gauges, rho0=1000.0, g=9.81):
         ax.legend(fontsize=7, ncol=len(names), loc="upper left")
     axes[-1].set_xlabel("t (s)")
     return fig
+
+
+def plot_incident_wave(gauges, scenes, reports):
+    """The incident wave against Fenton's: for each design, the record of its ``level``
+    gauge over the whole periods before the structure's reflection is back (``reports``:
+    {name: row of `wave_report.report`}) folded onto one period, with its first harmonic's
+    phase put at Fenton's crest, over Fenton's and linear theory's profiles. ``gauges``:
+    {name: gauges.nc dataset}; ``scenes``: {name: scene dict}."""
+    from . import wave_report, waves
+
+    names = list(gauges)
+    colours = design_colours(names)
+    fig = Figure(figsize=(8.5, 4.2), layout="constrained")
+    ax = fig.subplots()
+    pad = scenes[names[0]]["paddle"]
+    H, T, d = float(pad["height"]), float(pad["period"]), float(pad["depth"])
+    ref, lin = waves.fenton(H, T, d), waves.linear(H, T, d)
+    phase = np.linspace(-math.pi, math.pi, 361)
+    ax.plot(phase / (2 * math.pi), ref.eta(phase), color="k", lw=2.0,
+            label=f"Fenton: H = {H:g} m, crest {ref.crest:+.3f} m, L = {ref.length:.3f} m")
+    ax.plot(phase / (2 * math.pi), lin.eta(phase), color="k", lw=1.0, ls="--",
+            label=f"linear: crest {lin.crest:+.3f} m, L = {lin.length:.3f} m")
+    for name in names:
+        r = reports[name]
+        lv = wave_report.level_gauge(scenes[name])
+        if lv is None or not np.isfinite(r["incident_window_start_s"]):
+            continue
+        ds = gauges[name]
+        t = ds["time"].values
+        m = (t >= r["incident_window_start_s"] - 1e-9) & (t < r["incident_window_end_s"] - 1e-9)
+        swl = max(b["box"][3] for b in scenes[name]["fluid_regions"])
+        eta = ds["eta"].isel(gauge=lv).values[m] - swl
+        ph, mean = waves.phase_average(t[m], eta, T)
+        a1 = np.nansum(np.nan_to_num(mean) * np.exp(-1j * ph))  # crest of the 1st harmonic
+        shifted = np.mod(ph + np.angle(a1) + math.pi, 2 * math.pi) - math.pi
+        order = np.argsort(shifted)
+        ax.plot(shifted[order] / (2 * math.pi), mean[order], color=colours[name], lw=1.3,
+                marker=".", ms=3,
+                label=(f"{name} at {r['level_gauge']}, {r['incident_window_start_s']:.1f}–"
+                       f"{r['incident_window_end_s']:.1f} s: crest {r['gauge_crest_m']:+.3f} m,"
+                       f" H {r['gauge_height_m']:.3f} m"))
+    ax.axhline(0.0, color="0.6", lw=0.6)
+    ax.set_xlabel("phase (kx − ωt)/2π, crest of the first harmonic at 0")
+    ax.set_ylabel("η (m)")
+    ax.set_title("Incident wave before the reflection returns, against Fenton's wave",
+                 loc="left", fontsize=10)
+    ax.legend(fontsize=7, loc="lower left")
+    return fig

@@ -14,7 +14,7 @@ Gauges half a wavelength apart (or a multiple) cannot separate the two waves.
 
 import numpy as np
 
-from ..paddle import wavenumber
+from ..paddle import wavenumber as linear_wavenumber
 
 
 def complex_amplitude(t, eta, period):
@@ -32,13 +32,15 @@ def complex_amplitude(t, eta, period):
     return 2.0 / n * (ee * np.exp(-1j * omega * tt)).sum(axis=-1)
 
 
-def separate(t, eta, x, period, depth, g=9.81):
+def separate(t, eta, x, period, depth, g=9.81, wavenumber=None):
     """(a_I, a_R, K_r): the incident and reflected amplitudes (m) and their ratio from the
-    records eta[j, :] of gauges at x[j] (m) over whole periods of the window t (s)."""
+    records eta[j, :] of gauges at x[j] (m) over whole periods of the window t (s). The
+    first harmonic travels with ``wavenumber`` (1/m; linear theory's for the period and
+    depth if not given, Fenton's for a nonlinear wave)."""
     x = np.asarray(x, float)
     if x.size < 2:
         raise ValueError("at least two gauges are needed")
-    k = wavenumber(period, depth, g)
+    k = linear_wavenumber(period, depth, g) if wavenumber is None else float(wavenumber)
     spacing = np.abs(np.diff(np.sort(x)))
     if np.all(np.abs(np.sin(k * spacing)) < 0.1):
         raise ValueError("gauges about half a wavelength apart cannot separate the waves")

@@ -92,6 +92,9 @@ properties:
       stroke: {type: number, exclusiveMinimum: 0}
       ramp_periods: {type: number, minimum: 0, default: 2}
       absorbing: {type: boolean, default: false}
+      # 1: Biesel's motion; 2: Madsen's second-order motion on top. Without it: 2 where
+      # the Ursell number exceeds isph.paddle.SECOND_ORDER_URSELL (and no stroke is given)
+      order: {enum: [1, 2]}
   gauges:
     type: array
     default: []
@@ -102,6 +105,10 @@ properties:
       properties:
         name: {type: string}
         x: {type: number}
+        # what the analysis uses the gauge for (isph/analysis/wave_report.py): toe (one
+        # of three or more in front of the structure, for the incident and reflected
+        # waves) or level (the mean water level, far from the structure)
+        group: {enum: [toe, level]}
   probes:
     type: array
     default: []
@@ -120,6 +127,9 @@ properties:
     properties:
       x: {type: number}
       z_min: {type: number}
+      # what becomes of water that has landed behind the structure: it leaves (none) or
+      # is pumped back through the paddle face (recirculate; needs a paddle)
+      return: {enum: [none, recirculate], default: none}
   physics:
     type: object
     additionalProperties: false
@@ -144,6 +154,7 @@ properties:
     properties:
       divergence_threshold: {type: number, minimum: 0, maximum: 2, default: 1.5}
       density_threshold: {type: number, minimum: 0, maximum: 1, default: 0.0}
+      collision_distance: {type: number, minimum: 0, maximum: 1, default: 0.0}
   time_step:
     type: object
     additionalProperties: false

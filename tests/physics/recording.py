@@ -10,12 +10,14 @@ class GaugeRecord:
 
     def __init__(self):
         self.rows = []
+        self.returned = []  # volume returned to the flume, m²
 
     def snapshot(self, t, particles, status=None):
         pass
 
-    def gauges(self, t, eta, probe_p, volume=0.0, rate=0.0):
+    def gauges(self, t, eta, probe_p, volume=0.0, rate=0.0, returned=0.0):
         self.rows.append((t, *eta, volume, rate))
+        self.returned.append(returned)
 
     @property
     def table(self):

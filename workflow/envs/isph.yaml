@@ -38,6 +38,7 @@ dependencies:
   - pip:
       # a PyPI post-release (the wheel bundles netCDF-C and HDF5)
       - netCDF4==1.7.5.1.post1
+      - raschii==2.0.0
       - snakemake==9.27.1
       - snakemake-executor-plugin-cluster-generic==1.0.9
       - snakemake-executor-plugin-slurm==2.8.0

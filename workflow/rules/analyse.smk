@@ -1,7 +1,9 @@
 # Analysis of all designs of a preset together (xarray + dask, open_mfdataset over their
 # gauges.nc): overtopping volume over one shared window, mean discharge, per-wave volumes,
 # the increase over the baseline beside the paper's and Liu et al.'s, and the EurOtop
-# estimate -> results/{preset}/summary/overtopping.csv (SPEC §5), .md and waves.csv.
+# estimate -> results/{preset}/summary/overtopping.csv (SPEC §5), .md and per_wave.csv;
+# the wave each design was tested with (incident and reflected at the toe, mean level,
+# against Fenton's wave) -> waves.csv.
 
 
 rule analyse:
@@ -21,11 +23,17 @@ rule analyse:
             category="Overtopping",
             labels={"table": "summary (Markdown)"},
         ),
+        per_wave=report(
+            "results/{preset}/summary/per_wave.csv",
+            caption="../report/per_wave.rst",
+            category="Overtopping",
+            labels={"table": "per-wave volumes"},
+        ),
         waves=report(
             "results/{preset}/summary/waves.csv",
             caption="../report/waves.rst",
-            category="Overtopping",
-            labels={"table": "per-wave volumes"},
+            category="Waves",
+            labels={"table": "incident wave and mean level"},
         ),
     params:
         designs=DESIGNS,

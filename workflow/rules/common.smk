@@ -167,14 +167,14 @@ FIELD_KINDS = ("velocity", "pressure", "turbulence")
 def figure_stems():
     """{key: file stem} of the figures in the paper's order: 1 set-ups; then for each
     design in config order velocity, pressure and turbulence (Figs. 2–4, 5–7, 8–10 for
-    three designs); then overtopping history, gauges and probes."""
+    three designs); then overtopping history, gauges, probes and the incident wave."""
     stems = {"setups": "fig01_setups"}
     n = 1
     for kind in FIELD_KINDS:
         for name in DESIGN_NAMES:
             n += 1
             stems[f"{kind}_{name}"] = f"fig{n:02d}_{kind}_{name}"
-    for key in ("overtopping", "gauges", "probes"):
+    for key in ("overtopping", "gauges", "probes", "incident"):
         n += 1
         stems[key] = f"fig{n:02d}_{key}"
     return stems
@@ -191,7 +191,7 @@ def figure_files(preset):
 
 def summary_files(preset):
     return [f"results/{preset}/summary/{name}"
-            for name in ("overtopping.csv", "overtopping.md", "waves.csv")]
+            for name in ("overtopping.csv", "overtopping.md", "per_wave.csv", "waves.csv")]
 
 
 FIGURE_CAPTIONS = {
@@ -202,6 +202,7 @@ FIGURE_CAPTIONS = {
     "overtopping": ("overtopping.rst", "Overtopping"),
     "gauges": ("gauges.rst", "Gauges"),
     "probes": ("probes.rst", "Gauges"),
+    "incident": ("incident.rst", "Waves"),
 }
 
 

@@ -27,6 +27,7 @@ rule figures:
         gauges=expand("results/{{preset}}/{variant}/gauges.nc", variant=DESIGN_NAMES),
         scenes=expand("results/{{preset}}/{variant}/scene.yaml", variant=DESIGN_NAMES),
         summary="results/{preset}/summary/overtopping.csv",
+        per_wave="results/{preset}/summary/per_wave.csv",
         waves="results/{preset}/summary/waves.csv",
     output:
         **figure_outputs([k for k in FIGURE_STEMS if k != "setups"]),

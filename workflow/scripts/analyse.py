@@ -1,5 +1,6 @@
 """Snakemake script of rule `analyse`: the overtopping summary of all designs
-(isph.analysis.overtopping over isph.io.open_gauges, dask-backed).
+(isph.analysis.overtopping over isph.io.open_gauges, dask-backed) and the report of the
+wave each was tested with (isph.analysis.wave_report).
 
 Everything runs under ``if __name__ == "__main__"``: the distributed scheduler's worker
 processes import this file again (as their main module), without Snakemake's preamble."""
@@ -8,10 +9,11 @@ import logging
 import sys
 from pathlib import Path
 
+import pandas as pd
 import yaml
 
-from isph.analysis import eurotop, overtopping, scheduler
-from isph.io import open_gauges
+from isph.analysis import eurotop, overtopping, scheduler, wave_report
+from isph.io import open_dataset, open_gauges
 
 log = logging.getLogger("analyse")
 
@@ -52,14 +54,27 @@ def main():
     table = table.sort_values("variant", key=lambda s: s.map(order)).reset_index(drop=True)
     waves = waves.sort_values(["variant", "wave"], key=lambda s: s.map(order)
                               if s.name == "variant" else s).reset_index(drop=True)
+    waves.insert(1, "repeat", 0)
     table.to_csv(snakemake.output.csv, index=False, float_format="%.10g")
-    waves.to_csv(snakemake.output.waves, index=False, float_format="%.10g")
+    waves.to_csv(snakemake.output.per_wave, index=False, float_format="%.10g")
+    incident = []
+    for name, path in zip(names, snakemake.input.gauges):
+        with open_dataset(path) as ds:
+            incident.append(wave_report.report(name, ds["time"].values, ds["eta"].values,
+                                               scenes[name], window))
+    pd.DataFrame(incident, columns=list(wave_report.COLUMNS)).to_csv(
+        snakemake.output.waves, index=False, float_format="%.10g")
     preset = Path(snakemake.output.csv).parents[1].name
     Path(snakemake.output.md).write_text(overtopping.to_markdown(
         table, window, snakemake.params.baseline, title=f"Overtopping, preset {preset}"))
     for _, row in table.iterrows():
         log.info("%s: V = %.4g m2, q = %.4g m2/s, increase %s %%", row["variant"],
                  row["overtopping_volume_m2"], row["isph_q_m2_s"], row["increase_pct"])
+    for row in incident:
+        log.info("%s: incident first harmonic %.4g m (Fenton %.4g), K_r %.3g, mean level "
+                 "drift %.4g m", row["variant"], row["incident_height_m"],
+                 row["fenton_first_harmonic_m"], row["reflection_coefficient"],
+                 row["mean_level_drift_m"])
 
 
 if __name__ == "__main__":

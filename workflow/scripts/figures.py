@@ -1,6 +1,6 @@
 """Snakemake script of rule `figures`: the particle fields (shared colour scales), the
-overtopping history and the gauge and probe records of all designs of a preset
-(isph.analysis.figures)."""
+overtopping history, the gauge and probe records and the incident wave against Fenton's
+of all designs of a preset (isph.analysis.figures)."""
 
 import logging
 from pathlib import Path
@@ -17,13 +17,14 @@ log = logging.getLogger("figures")
 
 
 def load_inputs(names):
-    """Scenes, particles (dask-backed), gauges, the summary and the per-wave table; time
-    in float seconds (isph.io.open_dataset)."""
+    """Scenes, particles (dask-backed), gauges, the summary, the per-wave table and the
+    wave report; time in float seconds (isph.io.open_dataset)."""
     inp = snakemake.input
     scenes = {n: yaml.safe_load(Path(f).read_text()) for n, f in zip(names, inp.scenes)}
     particles = {n: open_dataset(f, chunks={}) for n, f in zip(names, inp.particles)}
     gauges = {n: open_dataset(f).load() for n, f in zip(names, inp.gauges)}
-    return scenes, particles, gauges, pd.read_csv(inp.summary), pd.read_csv(inp.waves)
+    return (scenes, particles, gauges, pd.read_csv(inp.summary), pd.read_csv(inp.per_wave),
+            pd.read_csv(inp.waves))
 
 
 def field_figures(names, scenes, particles, records, wave):
@@ -59,7 +60,7 @@ def main():
                         format="%(asctime)s figures: %(message)s", datefmt="%H:%M:%S")
     p = snakemake.params
     names = list(p.names)
-    scenes, particles, gauges, summary, waves = load_inputs(names)
+    scenes, particles, gauges, summary, waves, report = load_inputs(names)
     first = summary.iloc[0]
     window = Window(start=float(first["window_start_s"]), end=float(first["window_end_s"]),
                     n_waves=int(first["n_waves"]),
@@ -76,6 +77,9 @@ def main():
     fluid = scenes[p.baseline]["fluid"]
     figures.save(figures.plot_probes(gauges, fluid["rho0"], scenes[p.baseline]["gravity"]),
                  snakemake.output.probes, dpi=p.dpi)
+    reports = {row["variant"]: row for row in report.to_dict("records")}
+    figures.save(figures.plot_incident_wave(gauges, scenes, reports),
+                 snakemake.output.incident, dpi=p.dpi)
     log.info("done")
 
 

@@ -1,0 +1,73 @@
+"""Closed tanks of still water drawn as a user would draw them: a bed and two side walls of
+any thickness, faces anywhere relative to the particle lattice, the outer faces open to
+the domain around the tank. Used by `test_still_water_walls.py` (the cheap corner of the
+matrix) and by `tests/validation/still_water_matrix.py` (the whole matrix)."""
+
+import math
+
+import numpy as np
+
+from isph import scene as scene_mod
+from isph.particles import FLUID
+from isph.simulation import Simulation
+
+WIDTH, WALL_HEIGHT, MARGIN = 0.8, 0.8, 0.1  # m
+
+
+def still_tank(dx, thickness, depth, offset=0.0, duration=10.0, u_shape=False):
+    """The scene of a tank ``WIDTH`` wide filled to ``depth`` (m) with walls and bed
+    ``thickness`` spacings thick, its inner faces ``offset`` spacings off the lattice's
+    cell edges; ``u_shape``: one U polygon instead of three abutting rectangles."""
+    t = thickness * dx
+    x0 = z0 = offset * dx
+    x1, top = x0 + WIDTH, z0 + WALL_HEIGHT
+    if u_shape:
+        solids = [{"polygon": [[x0 - t, z0 - t], [x1 + t, z0 - t], [x1 + t, top], [x1, top],
+                               [x1, z0], [x0, z0], [x0, top], [x0 - t, top]]}]
+    else:
+        solids = [{"polygon": [[x0 - t, z0 - t], [x1 + t, z0 - t], [x1 + t, z0],
+                               [x0 - t, z0]]},
+                  {"polygon": [[x0 - t, z0], [x0, z0], [x0, top], [x0 - t, top]]},
+                  {"polygon": [[x1, z0], [x1 + t, z0], [x1 + t, top], [x1, top]]}]
+    return scene_mod.from_dict({
+        "name": "still_tank", "dx": dx, "duration": duration,
+        "output_interval": duration / 20,
+        "domain": {"xmin": x0 - t - MARGIN, "xmax": x1 + t + MARGIN,
+                   "zmin": z0 - t - MARGIN, "zmax": top + MARGIN},
+        "fluid_regions": [{"box": [x0, z0, x1, z0 + depth]}],
+        "solids": solids,
+    })
+
+
+class Stillness:
+    """A writer that keeps, per snapshot, the fastest fluid particle's speed (m/s)."""
+
+    def __init__(self):
+        self.speeds = []
+
+    def snapshot(self, t, particles, status=None):
+        f = particles.kind == FLUID
+        self.speeds.append(float(np.hypot(particles.u[f], particles.w[f]).max()))
+
+    def gauges(self, *args, **kwargs):
+        pass
+
+
+def run_still(scene, depth):
+    """Run a still tank; returns a dict: the largest speed over the run as a fraction of
+    √(g d) (``speed``), the largest relative departure of the pressure from hydrostatic at
+    depths of 3 dx and more at the end (``pressure``), fluid particles lost and the wall
+    guard's corrections."""
+    sim = Simulation(scene, progress=False)
+    n0 = sim.particles.n_fluid
+    rec = Stillness()
+    sim.run(rec)
+    P = sim.particles
+    fluid = P.kind == FLUID
+    z_s = P.z[fluid & sim.stepper.free].mean()
+    deep = fluid & (P.z < z_s - 3 * scene.dx)
+    ref = scene.rho0 * abs(scene.gravity) * (z_s - P.z[deep])
+    return {"speed": max(rec.speeds) / math.sqrt(abs(scene.gravity) * depth),
+            "pressure": float(np.abs(P.p[deep] / ref - 1).max()),
+            "lost": n0 - P.n_fluid, "guard": int(sim.stepper.wall_hits),
+            "particles": P.n}

@@ -1,0 +1,43 @@
+"""Still water stays still whatever the walls look like: the cheap corner (dx = 0.04 m) of
+the matrix of `tests/validation/still_water_matrix.py` (wall thickness 1.5–10 dx, faces on
+and off the lattice, depths off it), each tank run for 10 s: the fastest fluid particle
+stays below 2 % of √(g d), the pressure within 2 % of hydrostatic at depths of 3 dx and
+more, nothing is lost and the wall guard never acts.
+
+Before the walls were built for what the fluid beside them needs, a bed five layers thick
+with its underside open to the domain pulled the bed's pressure 20 % below hydrostatic
+(its middle layer, nearer the dry face, was taken as dry: P = 0 inside the wall), and a
+wall thinner than three layers let the fluid through (its far face's front layer, within
+the fluid's reach, was free surface, and the guard pushed fluid along that face's normal,
+through the wall): the time step collapsed within 0.1 s at dx = 0.04 m.
+"""
+
+import pytest
+
+from .tanks import run_still, still_tank
+
+DX = 0.04
+CASES = [(1.5, 0.0, 0.30), (2.5, 0.0, 0.30), (2.5, 0.5, 0.33), (3.0, 0.3, 0.30),
+         (5.0, 0.0, 0.31), (10.0, 0.7, 0.30)]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("thickness, offset, depth", CASES)
+def test_still_water_in_tanks_drawn_as_users_draw_them(thickness, offset, depth):
+    result = run_still(still_tank(DX, thickness, depth, offset, duration=10.0), depth)
+    print(f"t = {thickness} dx, offset {offset} dx, d = {depth} m: {result}")
+    assert result["speed"] < 0.02, result
+    assert result["pressure"] < 0.02, result
+    assert result["lost"] == 0 and result["guard"] == 0, result
+
+
+@pytest.mark.slow
+def test_three_rectangles_and_one_u_polygon_give_the_same_tank():
+    import numpy as np
+
+    from isph.particles import from_scene
+
+    a = from_scene(still_tank(0.02, 2.5, 0.3, 0.3, duration=1.0))
+    b = from_scene(still_tank(0.02, 2.5, 0.3, 0.3, duration=1.0, u_shape=True))
+    for name in ("x", "z", "kind", "ppe_wall", "backing", "nx", "nz"):
+        np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)

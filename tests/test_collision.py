@@ -1,0 +1,62 @@
+"""Collisions of free-surface particles (`isph.physics.collision`): what the model removes
+is exactly the approach of close surface pairs, with momentum kept."""
+
+import numpy as np
+import pytest
+
+from isph.neighbours import find_neighbours
+from isph.physics import collision
+
+DX = 0.02
+
+
+def pairs(x, z):
+    return find_neighbours(np.asarray(x, float), np.asarray(z, float),
+                           np.ones(len(x), bool), 2.0 * DX)
+
+
+def test_an_approaching_surface_pair_loses_its_normal_approach_and_keeps_its_momentum():
+    x, z = np.array([0.0, 0.006]), np.array([0.0, 0.008])  # 0.5 dx apart
+    u, w = np.array([1.0, -0.5]), np.array([0.3, 0.2])
+    start, index = pairs(x, z)
+    du, dw = collision.collide(x, z, u, w, np.ones(2, bool), np.array([True, False]),
+                               start, index, 0.6 * DX)
+    u1, w1 = u + du, w + dw
+    e = np.array([-0.6, -0.8])  # (r_a − r_b)/r
+    rel0 = np.array([u[0] - u[1], w[0] - w[1]])
+    rel1 = np.array([u1[0] - u1[1], w1[0] - w1[1]])
+    assert rel0 @ e < 0.0  # they were approaching
+    assert rel1 @ e == pytest.approx(0.0, abs=1e-12)
+    # the tangential part of the relative velocity is untouched
+    t = np.array([-0.8, 0.6])
+    assert rel1 @ t == pytest.approx(rel0 @ t, abs=1e-12)
+    # equal masses: the total momentum is the same to round-off
+    assert u1.sum() == pytest.approx(u.sum(), abs=1e-12)
+    assert w1.sum() == pytest.approx(w.sum(), abs=1e-12)
+
+
+def test_parting_distant_and_interior_pairs_are_left_alone():
+    x, z = np.array([0.0, 0.008]), np.array([0.0, 0.0])
+    fluid = np.ones(2, bool)
+    start, index = pairs(x, z)
+    # parting
+    du, dw = collision.collide(x, z, np.array([-1.0, 1.0]), np.zeros(2), fluid,
+                               np.ones(2, bool), start, index, 0.5 * DX)
+    assert np.all(du == 0.0) and np.all(dw == 0.0)
+    approaching = np.array([1.0, -1.0])
+    # farther apart than the collision distance
+    du, _ = collision.collide(x, z, approaching, np.zeros(2), fluid, np.ones(2, bool),
+                              start, index, 0.3 * DX)
+    assert np.all(du == 0.0)
+    # both inside the fluid: the pressure keeps them apart, not this model
+    du, _ = collision.collide(x, z, approaching, np.zeros(2), fluid, np.zeros(2, bool),
+                              start, index, 0.5 * DX)
+    assert np.all(du == 0.0)
+    # a wall particle is not a collision partner
+    du, _ = collision.collide(x, z, approaching, np.zeros(2), np.array([True, False]),
+                              np.ones(2, bool), start, index, 0.5 * DX)
+    assert np.all(du == 0.0)
+    # the same pair on the surface and within reach does collide: head-on, both stop
+    du, _ = collision.collide(x, z, approaching, np.zeros(2), fluid, np.ones(2, bool),
+                              start, index, 0.5 * DX)
+    np.testing.assert_allclose(approaching + du, [0.0, 0.0], atol=1e-12)

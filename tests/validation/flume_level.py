@@ -1,0 +1,57 @@
+"""The flume's still-water level with and without the return of overtopped water.
+
+The shortened flume of `tests/physics/test_designs.py` (paddle 2.6 m from the wall,
+dx = 0.02 m) with one design, run twice, `overtopping.return: none` and `recirculate`;
+prints, per wave period, the mean surface elevation at each gauge (mm; the waves' set-down
+included) and the return's books.
+
+    python -m tests.validation.flume_level [design] [duration_s]
+
+(design: porous, vertical or sloping, default sloping; duration default 13 s.)
+"""
+
+import copy
+import sys
+
+import numpy as np
+
+from isph import scene as scene_mod
+from isph.simulation import Simulation
+from tests.physics.recording import GaugeRecord
+from tests.physics.test_designs import shortened
+
+BOOKS = ("particles_overtopped", "overtopping_volume_m2", "particles_landed",
+         "particles_returned", "returned_volume_m2", "return_pipe_volume_m2")
+
+
+def run(design, mode, duration):
+    d = copy.deepcopy(shortened(design).data)
+    d["overtopping"]["return"] = mode
+    d.update(duration=duration, output_interval=duration)
+    scene = scene_mod.from_dict(d)
+    sim = Simulation(scene, progress=False)
+    rec = GaugeRecord()
+    sim.run(rec)
+    return scene, sim, rec
+
+
+def main(design="sloping", duration=13.0):
+    for mode in ("none", "recirculate"):
+        scene, sim, rec = run(design, mode, duration)
+        meta = sim.metadata()
+        period = float(scene.section("paddle")["period"])
+        print(f"{design}, return: {mode}: " + ", ".join(f"{k} {meta[k]}" for k in BOOKS
+                                                       if k in meta))
+        starts = np.arange(period, duration - period + 1e-9, period)
+        for i, g in enumerate(scene.section("gauges")):
+            eta = rec.eta(i)
+            means = [np.nanmean(eta[(rec.t >= s) & (rec.t < s + period - 1e-9)]) for s in starts]
+            print(f"  {g['name']:>8}: mean level per period " +
+                  " ".join(f"{1000 * m:+.1f}" for m in means) + " mm")
+        print(f"  paddle mean offset at the end {sim.paddle.offset:+.4f} m, face x "
+              f"{sim.paddle.x:+.4f} m")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "sloping",
+         float(sys.argv[2]) if len(sys.argv) > 2 else 13.0)

@@ -1,0 +1,44 @@
+"""Still water in tanks whose walls are drawn as users draw them: the whole matrix.
+
+Wall and bed thickness (in spacings), the faces' offset from the lattice, two depths and
+two spacings, each tank run for 10 s (`tests/physics/tanks.py`); prints per tank the
+fastest fluid particle over the run as a fraction of √(g d), the largest departure of the
+pressure from hydrostatic at depths of 3 dx and more at the end, the fluid lost and the
+wall guard's corrections. `tests/physics/test_still_water_walls.py` runs its cheap corner.
+
+    python -m tests.validation.still_water_matrix [dx ...]
+
+(default spacings 0.04 and 0.02 m.)
+"""
+
+import sys
+
+from tests.physics.tanks import run_still, still_tank
+
+THICKNESS = (1.0, 1.5, 2.5, 3.0, 5.0, 10.0)  # spacings
+OFFSET = (0.0, 0.3, 0.5)                     # spacings off the lattice
+DEPTH = (0.30, 0.31)                         # m: on and off the lattice
+
+
+def main(spacings=(0.04, 0.02)):
+    worst = 0.0
+    for dx in spacings:
+        for thickness in THICKNESS:
+            for offset in OFFSET:
+                for depth in DEPTH:
+                    try:
+                        r = run_still(still_tank(dx, thickness, depth, offset), depth)
+                    except ValueError as err:  # a wall the fluid needs both sides of
+                        print(f"dx {dx} thickness {thickness} dx offset {offset} dx "
+                              f"d {depth}: refused: {err}")
+                        continue
+                    worst = max(worst, r["speed"])
+                    print(f"dx {dx} thickness {thickness} dx offset {offset} dx d {depth}: "
+                          f"fastest {r['speed']:.2e} √(gd), pressure {r['pressure']:.3f} "
+                          f"from hydrostatic, lost {r['lost']}, guard {r['guard']}",
+                          flush=True)
+    print(f"fastest of all the tanks: {worst:.2e} √(gd)")
+
+
+if __name__ == "__main__":
+    main(tuple(float(a) for a in sys.argv[1:]) or (0.04, 0.02))
