@@ -40,11 +40,15 @@ class ReturnFlow:
     def __init__(self, particle_volume, time_scale):
         self.particle_volume = float(particle_volume)
         self.time_scale = float(time_scale)
-        self.landed_volume = 0.0
         self.returned_volume = 0.0
         self.queue = []       # ids of landed particles not yet put back, first landed first
         self.n_landed = 0
         self.n_inserted = 0
+
+    @property
+    def landed_volume(self):
+        """Volume that has landed behind the structure, m²."""
+        return self.n_landed * self.particle_volume
 
     @property
     def pipe_volume(self):
@@ -56,7 +60,6 @@ class ReturnFlow:
         ids = [int(i) for i in ids]
         self.queue.extend(ids)
         self.n_landed += len(ids)
-        self.landed_volume = self.n_landed * self.particle_volume
 
     def pump(self, dt, depth):
         """The paddle's inflow velocity (m/s) over the next step of dt (s) for a depth of
@@ -85,6 +88,5 @@ class ReturnFlow:
     def restore(self, st):
         self.n_landed = int(st["return_landed"])
         self.n_inserted = int(st["return_inserted"])
-        self.landed_volume = self.n_landed * self.particle_volume
         self.returned_volume = float(st["return_volume"])
         self.queue = [int(i) for i in st["return_queue"]]
