@@ -19,9 +19,14 @@ baseline: porous
 
 # Presets override scene keys in every design. `paper` is the paper's resolution and
 # duration; `quick` the same 13 s at twice the spacing (a quarter of the particles).
+# `repeats` (a workflow key, not a scene key): runs of every design, r0 as drawn and
+# repeat k with its fluid lattice perturbed by at most 0.01 dx (scene seed k); the
+# summary's 95 % intervals pool the waves of all repeats. One paper run per design costs
+# about 15 CPU-minutes, so the default keeps one repeat (its intervals rest on the five
+# waves of that run) until the solver is fast enough for three within 20 minutes.
 presets:
-  paper: {dx: 0.01, duration: 13.0}
-  quick: {dx: 0.02, duration: 13.0}
+  paper: {dx: 0.01, duration: 13.0, repeats: 1}
+  quick: {dx: 0.02, duration: 13.0, repeats: 3}
 
 # The preset `snakemake --cores 2` runs; `--config preset=quick` picks another. The default
 # is the paper's resolution: its three designs (about 16,000 particles each) take about

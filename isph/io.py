@@ -128,6 +128,9 @@ class RunWriter:
         ds.title = f"ISPH run of scene '{self.scene.name}'"
         ds.scene = self.scene.to_yaml()
         ds.scene_name = self.scene.name
+        seed = self.scene.data.get("seed")
+        # the repeat's lattice perturbation (-1: none, the lattice as the scene draws it)
+        ds.seed = np.int64(-1 if seed is None else seed)
         ds.isph_version = __version__
         ds.platform = f"{platform.system()} {platform.machine()} Python {platform.python_version()}"
         ds.history = history_line(f"isph {__version__} run of scene '{self.scene.name}'",

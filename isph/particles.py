@@ -17,6 +17,10 @@ KIND_NAMES = ("fluid", "wall", "paddle")
 ACTIVE, OVERTOPPED, LEFT_DOMAIN = 0, 1, 2
 STATUS_NAMES = ("active", "overtopped", "left_domain")
 
+REPEAT_DISPLACEMENT = 0.01
+"""Largest displacement of a fluid particle from its lattice node in a perturbed repeat
+(scene key ``seed``), in particle spacings dx."""
+
 
 @dataclass
 class Particles:
@@ -143,9 +147,22 @@ def paddle_column(scene, fluid_x, fluid_z):
     return x, z, front, backing, z_bed, swl
 
 
+def perturbed_lattice(x, z, dx, seed):
+    """Fluid positions (m) ``x, z`` each moved by a displacement drawn uniformly from the
+    disc of radius `REPEAT_DISPLACEMENT` · dx (m) with numpy's default generator seeded
+    with ``seed``: the same seed gives the same positions on every machine. Returns new
+    arrays; the inputs are unchanged."""
+    rng = np.random.default_rng(seed)
+    radius = REPEAT_DISPLACEMENT * dx * np.sqrt(rng.random(x.shape[0]))
+    angle = 2.0 * np.pi * rng.random(x.shape[0])
+    return x + radius * np.cos(angle), z + radius * np.sin(angle)
+
+
 def from_scene(scene):
     """The initial particles of a scene: walls (front layer, then back layers), the
-    paddle if the scene has one, fluid at rest with hydrostatic pressure."""
+    paddle if the scene has one, fluid at rest with hydrostatic pressure. With a scene
+    ``seed`` the fluid lattice is perturbed (`perturbed_lattice`); walls and paddle stay on
+    their nodes."""
     from . import geometry
 
     geo = geometry.build(scene)
@@ -161,6 +178,9 @@ def from_scene(scene):
         px = pz = np.zeros(0)
         pfront = np.zeros(0, bool)
         pback = np.zeros(0, np.int64)
+    seed = scene.data.get("seed")
+    if seed is not None:  # after the paddle column, which is laid out from the lattice
+        fx, fz = perturbed_lattice(fx, fz, scene.dx, int(seed))
     npd, nf = px.shape[0], fx.shape[0]
     x = np.concatenate([geo["wall_x"], px, fx])
     z = np.concatenate([geo["wall_z"], pz, fz])

@@ -1,10 +1,11 @@
 # Tiny configuration of the workflow's end-to-end test (tests/workflow/): the designs of
 # config/config.yaml on a very coarse lattice for two simulated seconds (the waves have not
-# reached the structures yet; the test checks the plumbing, not the physics). Used on top
+# reached the structures yet; the test checks the plumbing, not the physics), two repeats
+# of each. Used on top
 # of config/config.yaml:  snakemake --cores 2 --configfile config/test/config.yaml
 preset: test
 presets:
-  test: {dx: 0.04, duration: 2.0, output_interval: 0.1, gauge_interval: 0.02}
+  test: {dx: 0.04, duration: 2.0, output_interval: 0.1, gauge_interval: 0.02, repeats: 2}
 # The study (`snakemake --cores 2 --configfile config/test/config.yaml study`) on the same
 # coarse lattices: three spacings, one time-step factor and one tolerance besides the
 # defaults (the dx0.04 case is the test preset's own run).

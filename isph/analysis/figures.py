@@ -7,7 +7,8 @@ is a `matplotlib.figure.Figure` drawn with the Agg canvas, so nothing needs a di
   (a) wave interaction and (b) overtopping; the colour limits come from `colour_limits`
   over all designs and both instants, so that the figures of different designs compare.
 - `plot_overtopping`: Fig. 11, the cumulative overtopping of every design with the
-  increases over the baseline (ISPH, paper, Liu et al.) and the per-wave volumes.
+  increases over the baseline (ISPH with its 95 % interval, paper, Liu et al.), the
+  per-wave volumes with the range of the repeats, and the increases' intervals as bands.
 - `plot_gauges`, `plot_probes`: the gauge (η) and pressure-probe records.
 
 Instants (`pick_instants`): within one wave (`choose_wave`: the wave period of the
@@ -234,6 +235,8 @@ def choose_wave(waves, window):
     """(t0, t1), s: the wave period of the window with the largest volume summed over the
     designs (``waves``: the per-wave table of `overtopping.analyse`); the last wave when
     none overtops; the whole window when it holds no whole period."""
+    if "repeat" in waves:  # the field figures show repeat 0
+        waves = waves[waves["repeat"] == 0]
     if window.n_waves < 1 or waves.empty:
         return window.start, window.end
     total = waves.groupby("wave")["volume_m2"].sum()
@@ -321,15 +324,27 @@ def _pct(x):
     return "–" if x is None or (isinstance(x, float) and math.isnan(x)) else f"{x:+.0f} %"
 
 
+def _interval_text(r, column, low, high):
+    from .overtopping import format_interval
+
+    if low in r and high in r:
+        return format_interval(r[column], r[low], r[high], "pct")
+    return _pct(r[column])
+
+
 def plot_overtopping(records, summary, waves, window, baseline):
     """Fig. 11: (a) cumulative overtopping volume (m³/m) of every design (``records``:
-    {name: (t, V)}) with the analysis window shaded and, per design, its increase over the
-    baseline beside the paper's and Liu et al.'s; (b) the per-wave volumes."""
+    {name: (t, V)}, repeat 0) with the analysis window shaded and, per design, its increase
+    over the baseline with its 95 % interval beside the paper's and Liu et al.'s; (b) the
+    per-wave volumes, the mean over repeats with the range of the repeats as bars; (c) each
+    design's increase with its 95 % interval as a band and the two references as
+    markers."""
     names = list(records)
     colours = design_colours(names)
     rows = summary.set_index("variant")
-    fig = Figure(figsize=(8.5, 6.5), layout="constrained")
-    ax, bx = fig.subplots(2, 1, gridspec_kw={"height_ratios": [3, 2]})
+    n_rep = int(waves["repeat"].max()) + 1 if "repeat" in waves and len(waves) else 1
+    fig = Figure(figsize=(8.5, 8.5), layout="constrained")
+    ax, bx, cx = fig.subplots(3, 1, gridspec_kw={"height_ratios": [3, 2, 1.6]})
     ax.axvspan(window.start, window.end, color="0.92", zorder=0, label="analysis window")
     for name in names:
         t, v = records[name]
@@ -337,28 +352,56 @@ def plot_overtopping(records, summary, waves, window, baseline):
         if name == baseline:
             note = "baseline"
         else:
-            note = (f"ISPH {_pct(r['increase_pct'])}, paper {_pct(r['paper_increase_pct'])}, "
+            rise = _interval_text(r, "increase_pct", "increase_ci_low_pct",
+                                  "increase_ci_high_pct")
+            note = (f"ISPH {rise}, paper {_pct(r['paper_increase_pct'])}, "
                     f"Liu et al. {_pct(r['liu_increase_pct'])}")
         ax.plot(t, v, color=colours[name], lw=1.6, label=f"{name}: {note}")
     ax.set_xlabel("t (s)")
     ax.set_ylabel("overtopping volume (m³/m)")
-    ax.set_title("(a) cumulative overtopping", loc="left", fontsize=10)
-    ax.legend(fontsize=8, loc="upper left", title="increase over the baseline",
-              title_fontsize=8)
+    ax.set_title("(a) cumulative overtopping (repeat 0)", loc="left", fontsize=10)
+    ax.legend(fontsize=8, loc="upper left",
+              title="increase over the baseline [95 % interval]", title_fontsize=8)
     ax.margins(x=0.02)
     ax.set_ylim(bottom=0.0)
     width = 0.8 / max(1, len(names))
     for i, name in enumerate(names):
-        w = waves[waves["variant"] == name]
-        bx.bar(w["wave"] + (i - (len(names) - 1) / 2) * width, w["volume_m2"], width=width,
-               color=colours[name], label=name)
+        per = waves[waves["variant"] == name].groupby("wave")["volume_m2"]
+        mean, low, high = per.mean(), per.min(), per.max()
+        pos = mean.index.values + (i - (len(names) - 1) / 2) * width
+        bars = {"yerr": np.vstack([mean - low, high - mean]), "capsize": 2,
+                "error_kw": {"lw": 0.8}} if n_rep > 1 else {}
+        bx.bar(pos, mean.values, width=width, color=colours[name], label=name, **bars)
     bx.set_xlabel(f"wave in the window (T = {window.period:g} s)")
     bx.set_ylabel("volume per wave (m³/m)")
-    bx.set_title("(b) per-wave volumes", loc="left", fontsize=10)
+    spread = f"mean of {n_rep} repeats, bars: their range" if n_rep > 1 else "one run"
+    bx.set_title(f"(b) per-wave volumes ({spread})", loc="left", fontsize=10)
     bx.set_ylim(bottom=0.0)
     if window.n_waves:
         bx.set_xticks(range(1, window.n_waves + 1))
     bx.legend(fontsize=8)
+    others = [n for n in names if n != baseline]
+    for j, name in enumerate(others):
+        r = rows.loc[name]
+        low, high = r.get("increase_ci_low_pct", math.nan), r.get("increase_ci_high_pct",
+                                                                   math.nan)
+        if not (math.isnan(low) or math.isnan(high)):
+            cx.fill_betweenx([j - 0.3, j + 0.3], low, high, color=colours[name], alpha=0.35,
+                             lw=0)
+        cx.plot([r["increase_pct"]] * 2, [j - 0.3, j + 0.3], color=colours[name], lw=2)
+        for key, marker, label in (("paper_increase_pct", "v", "paper (ISPH)"),
+                                   ("liu_increase_pct", "^", "Liu et al. (RANS)")):
+            if not math.isnan(r[key]):
+                cx.plot(r[key], j, marker, color="k", ms=6,
+                        label=label if j == 0 else None)
+    cx.set_yticks(range(len(others)), others)
+    cx.set_ylim(-0.6, len(others) - 0.4)
+    cx.axvline(0.0, color="0.6", lw=0.8)
+    cx.set_xlabel(f"increase over {baseline} (%)")
+    cx.set_title(f"(c) increase: ISPH (line) and its 95 % interval over "
+                 f"{n_rep * window.n_waves} waves (band)", loc="left", fontsize=10)
+    if others:
+        cx.legend(fontsize=8, loc="lower right")
     return fig
 
 

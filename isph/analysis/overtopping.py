@@ -23,6 +23,11 @@ Over the window: volume V(t_e) − V(t_s) (m²), mean discharge q = volume/(t_e 
 (m²/s), per-wave volumes V(t_s + (k+1)T) − V(t_s + kT) for k = 0…N−1, and the increase
 over the baseline 100 (V/V_baseline − 1) % (NaN when the baseline has no volume). V is
 read between samples by linear interpolation.
+
+With repeats (the same scenes with their lattices perturbed, one dataset per repeat) the
+window is shared by all designs and repeats; a design's volume is the mean over repeats,
+its increase that of the volumes summed over repeats, and both come with a 95 % interval
+by bootstrap over the (repeat, wave) units (`isph.analysis.uncertainty`).
 """
 
 import math
@@ -32,10 +37,13 @@ import numpy as np
 import pandas as pd
 
 SUMMARY_COLUMNS = (
-    "variant", "overtopping_volume_m2", "increase_pct", "paper_increase_pct",
-    "liu_increase_pct", "eurotop_q_m2_s", "isph_q_m2_s", "eurotop_increase_pct",
-    "eurotop_type", "first_overtopping_s", "window_start_s", "window_end_s", "n_waves",
+    "variant", "overtopping_volume_m2", "volume_ci_low_m2", "volume_ci_high_m2",
+    "increase_pct", "increase_ci_low_pct", "increase_ci_high_pct", "paper_increase_pct",
+    "paper_inside_ci", "liu_increase_pct", "liu_inside_ci", "eurotop_q_m2_s", "isph_q_m2_s",
+    "eurotop_increase_pct", "eurotop_type", "first_overtopping_s", "window_start_s",
+    "window_end_s", "n_waves", "n_repeats",
 )
+PER_WAVE_COLUMNS = ("variant", "repeat", "wave", "t_start_s", "t_end_s", "volume_m2")
 
 
 @dataclass(frozen=True)
@@ -135,43 +143,83 @@ def _records(gauges):
 
 
 def analyse(gauges, period, baseline, start="first_overtopping", threshold=0.0):
-    """Overtopping of every design in ``gauges`` over the shared window.
+    """Overtopping of every design over the window shared by all designs and repeats.
+
+    ``gauges``: one dataset with a variant dimension (`isph.io.open_gauges`), or a list of
+    them, one per repeat (index = repeat number), each with the same designs.
 
     Returns ``(summary, waves, window)``: ``summary`` a DataFrame, one row per variant with
-    ``overtopping_volume_m2``, ``isph_q_m2_s``, ``increase_pct`` (over ``baseline``),
-    ``first_overtopping_s``, ``window_start_s``, ``window_end_s``, ``n_waves``; ``waves``
-    a DataFrame of the per-wave volumes (variant, wave, t_start_s, t_end_s,
-    volume_m2); ``window`` the `Window`."""
-    records = _records(gauges)
-    if baseline not in records:
+    ``overtopping_volume_m2`` (the mean over repeats of the window volume, m²) and its 95 %
+    interval ``volume_ci_low_m2``/``volume_ci_high_m2``, ``isph_q_m2_s`` (m²/s),
+    ``increase_pct`` over ``baseline`` (of the summed volumes of all repeats) and its
+    paired interval ``increase_ci_low_pct``/``increase_ci_high_pct``
+    (`isph.analysis.uncertainty`), ``first_overtopping_s`` (the earliest over repeats),
+    ``window_start_s``, ``window_end_s``, ``n_waves``, ``n_repeats``; ``waves`` a DataFrame
+    of the per-wave volumes (variant, repeat, wave, t_start_s, t_end_s, volume_m2);
+    ``window`` the `Window`."""
+    from . import uncertainty
+
+    runs = list(gauges) if isinstance(gauges, (list, tuple)) else [gauges]
+    if not runs:
+        raise ValueError("no runs to analyse")
+    by_run = [_records(ds) for ds in runs]
+    names = list(by_run[0])
+    for k, records in enumerate(by_run):
+        if list(records) != names:
+            raise ValueError(f"repeat {k} has the designs {', '.join(records)}, repeat 0 "
+                             f"{', '.join(names)}")
+        for name, (t, _) in records.items():
+            if len(t) < 2:
+                raise ValueError(f"design '{name}' (repeat {k}) has fewer than two "
+                                 "overtopping samples")
+    if baseline not in names:
         raise ValueError(f"baseline '{baseline}' is not among the designs "
-                         f"({', '.join(records)})")
-    for name, (t, _) in records.items():
-        if len(t) < 2:
-            raise ValueError(f"design '{name}' has fewer than two overtopping samples")
-    record_start = max(t[0] for t, _ in records.values())
-    record_end = min(t[-1] for t, _ in records.values())
-    first = {name: first_time_above(t, v, threshold) for name, (t, v) in records.items()}
-    window = analysis_window(list(first.values()), period, record_start, record_end, start)
-    volumes = {name: window_volume(t, v, window) for name, (t, v) in records.items()}
+                         f"({', '.join(names)})")
+    every = [rec for records in by_run for rec in records.values()]
+    record_start = max(t[0] for t, _ in every)
+    record_end = min(t[-1] for t, _ in every)
+    first = {name: [first_time_above(*records[name], threshold) for records in by_run]
+             for name in names}
+    window = analysis_window([f for fs in first.values() for f in fs], period,
+                             record_start, record_end, start)
+    edges = window.wave_edges()
+    volumes = {name: np.array([window_volume(*records[name], window) for records in by_run])
+               for name in names}
+    per_wave = {name: np.array([wave_volumes(*records[name], window) for records in by_run])
+                for name in names}  # (repeat, wave)
     rows, wave_rows = [], []
-    for name, (t, v) in records.items():
+    for name in names:
+        mean_volume = float(np.mean(volumes[name]))
+        units, base_units = per_wave[name].ravel(), per_wave[baseline].ravel()
+        v_low, v_high = uncertainty.volume_interval(units, window.n_waves)
+        if window.n_waves:
+            rise = uncertainty.increase(units, base_units)
+            i_low, i_high = uncertainty.increase_interval(units, base_units)
+        else:  # no whole wave: the window's volumes alone, no interval
+            rise = increase_pct(mean_volume, float(np.mean(volumes[baseline])))
+            i_low = i_high = math.nan
         rows.append({
             "variant": name,
-            "overtopping_volume_m2": volumes[name],
-            "isph_q_m2_s": volumes[name] / window.length,
-            "increase_pct": increase_pct(volumes[name], volumes[baseline]),
-            "first_overtopping_s": first[name],
+            "overtopping_volume_m2": mean_volume,
+            "volume_ci_low_m2": v_low,
+            "volume_ci_high_m2": v_high,
+            "isph_q_m2_s": mean_volume / window.length,
+            "increase_pct": rise,
+            "increase_ci_low_pct": i_low,
+            "increase_ci_high_pct": i_high,
+            "first_overtopping_s": float(np.nanmin(first[name]))
+            if not all(math.isnan(f) for f in first[name]) else math.nan,
             "window_start_s": window.start,
             "window_end_s": window.end,
             "n_waves": window.n_waves,
+            "n_repeats": len(runs),
         })
-        edges = window.wave_edges()
-        for k, vol in enumerate(wave_volumes(t, v, window)):
-            wave_rows.append({"variant": name, "wave": k + 1, "t_start_s": edges[k],
-                              "t_end_s": edges[k + 1], "volume_m2": float(vol)})
-    waves = pd.DataFrame(wave_rows, columns=["variant", "wave", "t_start_s", "t_end_s",
-                                             "volume_m2"])
+        for k in range(len(runs)):
+            for j, vol in enumerate(per_wave[name][k]):
+                wave_rows.append({"variant": name, "repeat": k, "wave": j + 1,
+                                  "t_start_s": edges[j], "t_end_s": edges[j + 1],
+                                  "volume_m2": float(vol)})
+    waves = pd.DataFrame(wave_rows, columns=list(PER_WAVE_COLUMNS))
     return pd.DataFrame(rows), waves, window
 
 
@@ -184,10 +232,18 @@ def summary_table(isph, baseline, references=None, eurotop=None):
     references = references or {}
     eurotop = eurotop or {}
     table = isph.copy()
+    from .uncertainty import inside
+
     for key in ("paper", "liu"):
         table[f"{key}_increase_pct"] = [
             0.0 if v == baseline else float(references.get(v, {}).get(key, math.nan))
             for v in table["variant"]]
+        # whether the reference lies in the 95 % interval of the increase (empty: no
+        # reference, no interval, or the baseline itself, whose increase is 0 by definition)
+        table[f"{key}_inside_ci"] = pd.array(
+            [None if r["variant"] == baseline else
+             inside(r[f"{key}_increase_pct"], r["increase_ci_low_pct"],
+                    r["increase_ci_high_pct"]) for _, r in table.iterrows()], dtype="boolean")
     kinds = {v: (eurotop.get(v) or (None, math.nan))[0] for v in table["variant"]}
     q = {v: float((eurotop.get(v) or (None, math.nan))[1]) for v in table["variant"]}
     table["eurotop_type"] = [kinds[v] or "" for v in table["variant"]]
@@ -197,10 +253,14 @@ def summary_table(isph, baseline, references=None, eurotop=None):
     return table[list(SUMMARY_COLUMNS)]
 
 
+def _missing(value):
+    return value is None or value is pd.NA or (isinstance(value, float) and math.isnan(value))
+
+
 def _fmt(value, kind):
     if isinstance(value, str):
         return value or "–"
-    if value is None or (isinstance(value, float) and math.isnan(value)):
+    if _missing(value):
         return "–"
     if kind == "pct":
         return f"{value:+.0f} %"
@@ -211,32 +271,74 @@ def _fmt(value, kind):
     return str(value)
 
 
+def format_interval(value, low, high, kind):
+    """A value with its interval, e.g. "+25 % [+16, +40]" (kind "pct") or
+    "0.0348 [0.0301, 0.0395]" (kind "sci"); the value alone where there is no interval."""
+    text = _fmt(value, kind)
+    if _missing(value) or _missing(low) or _missing(high):
+        return text
+    if kind == "pct":
+        return f"{text} [{low:+.0f}, {high:+.0f}]"
+    return f"{text} [{low:.3g}, {high:.3g}]"
+
+
 MARKDOWN_COLUMNS = (
     ("variant", "design", None),
-    ("overtopping_volume_m2", "volume (m³/m)", "sci"),
-    ("increase_pct", "increase", "pct"),
+    ("overtopping_volume_m2", "volume (m³/m) [95 %]", "sci"),
+    ("increase_pct", "increase [95 %]", "pct"),
     ("paper_increase_pct", "paper (ISPH)", "pct"),
     ("liu_increase_pct", "Liu et al. (RANS)", "pct"),
     ("isph_q_m2_s", "q ISPH (m³/s per m)", "sci"),
     ("eurotop_q_m2_s", "q EurOtop (m³/s per m)", "sci"),
     ("eurotop_increase_pct", "EurOtop increase", "pct"),
 )
+INTERVALS = {"overtopping_volume_m2": ("volume_ci_low_m2", "volume_ci_high_m2"),
+             "increase_pct": ("increase_ci_low_pct", "increase_ci_high_pct")}
+
+
+def _cell(row, column, kind):
+    if column in INTERVALS and all(c in row for c in INTERVALS[column]):
+        low, high = INTERVALS[column]
+        return format_interval(row[column], row[low], row[high], kind)
+    return _fmt(row[column], kind)
+
+
+def _inside_note(table, baseline):
+    """One sentence per reference: for which designs it lies in the interval."""
+    out = []
+    for key, who in (("paper", "the paper's ISPH"), ("liu", "Liu et al.'s RANS")):
+        col = f"{key}_inside_ci"
+        if col not in table:
+            continue
+        rows = table[(table["variant"] != baseline) & table[col].notna()]
+        if len(rows):
+            parts = [f"{r['variant']} {'inside' if r[col] else 'outside'}"
+                     for _, r in rows.iterrows()]
+            out.append(f"{who} increase lies {', '.join(parts)} the interval")
+    return "; ".join(out)
 
 
 def to_markdown(table, window, baseline, title="Overtopping"):
-    """The summary table as Markdown, with the window and the caveats under it."""
+    """The summary table as Markdown, with the window, the intervals and the caveats under
+    it."""
     head = [h for _, h, _ in MARKDOWN_COLUMNS]
     lines = [f"## {title}", "", "| " + " | ".join(head) + " |",
              "|" + "|".join("---" if i == 0 else "---:" for i in range(len(head))) + "|"]
     for _, row in table.iterrows():
-        cells = [_fmt(row[c], kind) for c, _, kind in MARKDOWN_COLUMNS]
+        cells = [_cell(row, c, kind) for c, _, kind in MARKDOWN_COLUMNS]
         lines.append("| " + " | ".join(cells) + " |")
+    n_rep = int(table["n_repeats"].iloc[0]) if "n_repeats" in table else 1
+    note = _inside_note(table, baseline)
     lines += [
         "",
         f"Analysis window: {window.start:.2f}–{window.end:.2f} s ({window.rule}; "
         f"{window.n_waves} whole wave period(s) of T = {window.period:g} s), the same for every "
-        f"design. Volume: m³ per metre of crest over the window; q: volume / window length; "
-        f"increases over the baseline `{baseline}`.",
+        f"design. Volume: m³ per metre of crest over the window, the mean of {n_rep} "
+        f"repeat(s); q: volume / window length; increases over the baseline `{baseline}`.",
+        "",
+        f"Brackets: 95 % intervals by bootstrap over the {n_rep * window.n_waves} waves "
+        f"({n_rep} repeat(s) × {window.n_waves}), the increases paired wave by wave"
+        + (f"; {note}." if note else "."),
         "",
         "EurOtop (2018) formulas are for irregular waves; they are applied with the regular "
         "wave height H for Hm0 and the period T for Tm−1,0, and are a guide to the order of "

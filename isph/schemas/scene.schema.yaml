@@ -22,6 +22,9 @@ properties:
   output_interval: {type: number, exclusiveMinimum: 0}
   gauge_interval: {type: number, exclusiveMinimum: 0, default: 0.01}
   checkpoint_interval: {type: number, exclusiveMinimum: 0}
+  # a repeat's reproducible perturbation: the fluid lattice displaced by at most 0.01 dx,
+  # drawn from this seed (absent: unperturbed); recorded in the datasets
+  seed: {type: integer, minimum: 0}
   fluid:
     type: object
     additionalProperties: false

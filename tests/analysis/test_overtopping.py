@@ -177,8 +177,13 @@ def test_summary_table_has_the_spec_columns_and_references():
     assert rows.loc["vertical", "eurotop_increase_pct"] == pytest.approx(-40.0)
     assert math.isnan(rows.loc["sloping", "eurotop_q_m2_s"])
     md = ot.to_markdown(table, window, "porous")
-    assert "| vertical | 0.0093 | +55 % | +55 % | +45 % | 0.00111 | 0.003 | -40 % |" in md
-    assert "| sloping | 0.0123 | +105 % | +105 % | +100 % | 0.00146 | – | – |" in md
+    # every wave overtops the same volume: the intervals have no width
+    assert ("| vertical | 0.0093 [0.0093, 0.0093] | +55 % [+55, +55] | +55 % | +45 % | "
+            "0.00111 | 0.003 | -40 % |") in md
+    assert ("| sloping | 0.0123 [0.0123, 0.0123] | +105 % [+105, +105] | +105 % | +100 % | "
+            "0.00146 | – | – |") in md
+    assert not rows.loc["vertical", "liu_inside_ci"]  # 45 % is outside [55, 55]
+    assert rows["paper_inside_ci"].isna()["porous"]  # the baseline is not compared
     assert "4.41–12.81 s" in md and "irregular waves" in md
 
 

@@ -16,6 +16,7 @@ from isph.io import open_dataset
 from .helpers import snakemake, workflow_copy
 
 DESIGNS = ["porous", "vertical", "sloping"]
+REPEATS = 2  # the test preset's
 FIGURES = (["fig01_setups"]
            + [f"fig{2 + i + 3 * k:02d}_{kind}_{name}"
               for k, kind in enumerate(("velocity", "pressure", "turbulence"))
@@ -38,20 +39,33 @@ def run(tmp_path_factory):
 def test_every_design_ran_with_the_test_preset(run):
     wf, proc, _ = run
     for name in DESIGNS:
-        d = wf / "results/test" / name
-        scene = yaml.safe_load((d / "scene.yaml").read_text())
-        assert (scene["name"], scene["dx"], scene["duration"]) == (name, 0.04, 2.0)
-        particles = open_dataset(d / "particles.nc")
-        assert particles.attrs["scene_name"] == name
-        np.testing.assert_allclose(particles.time.values[[0, -1]], [0.0, 2.0], atol=1e-12)
-        assert particles.sizes["time"] == 21  # every 0.1 s
-        command = f"isph run results/test/{name}/scene.yaml --out results/test/{name}"
-        assert particles.attrs["history"].endswith(f"run of scene '{name}' (command: "
-                                                   f"{command})")
-        log = (d / "simulate.log").read_text()
-        assert "NUMBA_NUM_THREADS=1" in log and " steps in " in log
-        bench = pd.read_csv(d / "benchmark.tsv", sep="\t")
-        assert bench.loc[0, "s"] > 0
+        first = None
+        for k in range(REPEATS):
+            d = wf / "results/test" / name / f"r{k}"
+            scene = yaml.safe_load((d / "scene.yaml").read_text())
+            assert (scene["name"], scene["dx"], scene["duration"]) == (name, 0.04, 2.0)
+            assert scene.get("seed") == (k if k else None)  # r0 as drawn, rk seed k
+            particles = open_dataset(d / "particles.nc")
+            assert particles.attrs["scene_name"] == name
+            assert particles.attrs["seed"] == (k if k else -1)
+            np.testing.assert_allclose(particles.time.values[[0, -1]], [0.0, 2.0],
+                                       atol=1e-12)
+            assert particles.sizes["time"] == 21  # every 0.1 s
+            command = (f"isph run results/test/{name}/r{k}/scene.yaml --out "
+                       f"results/test/{name}/r{k}")
+            assert particles.attrs["history"].endswith(f"run of scene '{name}' (command: "
+                                                       f"{command})")
+            # the repeats start from lattices apart by at most 0.01 dx and end apart
+            x = particles["x"].isel(time=[0, -1]).values
+            if first is None:
+                first = x
+            else:
+                start, end = np.nanmax(np.abs(x - first), axis=1)
+                assert 0 < start <= 0.01 * 0.04 * (1 + 1e-9) and end > start
+            log = (d / "simulate.log").read_text()
+            assert "NUMBA_NUM_THREADS=1" in log and " steps in " in log
+            bench = pd.read_csv(d / "benchmark.tsv", sep="\t")
+            assert bench.loc[0, "s"] > 0
 
 
 def test_the_table_agrees_with_the_gauge_records(run):
@@ -66,10 +80,14 @@ def test_the_table_agrees_with_the_gauge_records(run):
     n = rows["n_waves"].iloc[0]
     assert n == int((2.0 - t0) / 1.4 + 1e-9)
     assert t1 == pytest.approx(t0 + 1.4 * n if n else 2.0)
+    assert (rows["n_repeats"] == REPEATS).all()
     for name in DESIGNS:
-        g = open_dataset(wf / "results/test" / name / "gauges.nc")
-        t, v = g.time.values, g.overtopping_volume.values
-        expected = np.interp(t1, t, v) - np.interp(t0, t, v)
+        expected = []  # the mean over repeats of each repeat's window volume
+        for k in range(REPEATS):
+            g = open_dataset(wf / "results/test" / name / f"r{k}" / "gauges.nc")
+            t, v = g.time.values, g.overtopping_volume.values
+            expected.append(np.interp(t1, t, v) - np.interp(t0, t, v))
+        expected = np.mean(expected)
         assert rows.loc[name, "overtopping_volume_m2"] == pytest.approx(expected, abs=1e-12)
         assert rows.loc[name, "isph_q_m2_s"] == pytest.approx(expected / (t1 - t0), abs=1e-12)
     # references of SPEC §3 and the EurOtop estimates of the configured structure types
@@ -85,6 +103,7 @@ def test_the_table_agrees_with_the_gauge_records(run):
     assert list(per_wave.columns) == ["variant", "repeat", "wave", "t_start_s", "t_end_s",
                                       "volume_m2"]
     assert set(per_wave["variant"]) <= set(DESIGNS)
+    assert len(per_wave) == len(DESIGNS) * REPEATS * n
     # the wave report: one row per design, Fenton's reference of the paddle's wave
     from isph.analysis import wave_report, waves
 

@@ -20,9 +20,10 @@ from .helpers import ROOT, snakemake, workflow_copy
 
 DESIGNS = ["porous", "vertical", "sloping"]
 SUMMARY = "results/test/summary/overtopping.csv"
-# the test preset for one simulated second instead of two, to keep the test cheap
+# the test preset for one simulated second instead of two and one repeat, to keep the
+# test cheap
 SHORTER = ("presets: {test: {dx: 0.04, duration: 1.0, output_interval: 0.1, "
-           "gauge_interval: 0.02}}")
+           "gauge_interval: 0.02, repeats: 1}}")
 # the jobs of the summary target that are not localrules: each is submitted
 CLUSTER_JOBS = {"simulate": 3, "analyse": 1}
 
@@ -85,7 +86,7 @@ def test_the_cluster_run_gives_the_summary_of_its_gauge_records(cluster_run):
     assert list(table.columns) == list(SUMMARY_COLUMNS)
     assert list(table["variant"]) == DESIGNS
     for _, row in table.iterrows():
-        run = wf / "results/test" / row["variant"]
+        run = wf / "results/test" / row["variant"] / "r0"
         assert yaml.safe_load((run / "scene.yaml").read_text())["duration"] == 1.0
         with open_dataset(run / "gauges.nc") as g:
             t, v = g.time.values, g.overtopping_volume.values
@@ -110,5 +111,6 @@ def test_the_slurm_profile_plans_the_test_preset():
             expected = {"simulate": ("4000", "720"), "analyse": ("8000", "30"),
                         "figures": ("8000", "60")}[name]
             assert (res["mem_mb"], res["runtime"]) == expected, name
-    assert planned == {"prepare_scene": 3, "simulate": 3, "analyse": 1, "figure_setups": 1,
+    # the test preset's two repeats of each design
+    assert planned == {"prepare_scene": 6, "simulate": 6, "analyse": 1, "figure_setups": 1,
                        "figures": 1, "all": 1}

@@ -20,7 +20,7 @@ def test_the_default_preset_is_paper_and_plans_every_design():
     assert proc.returncode == 0, proc.output
     for name in DESIGNS:
         for f in ("scene.yaml", "particles.nc", "gauges.nc", "simulate.log", "benchmark.tsv"):
-            assert f"results/paper/{name}/{f}" in proc.output
+            assert f"results/paper/{name}/r0/{f}" in proc.output
     assert "results/paper/summary/overtopping.csv" in proc.output
     assert "results/paper/figures/fig11_overtopping.pdf" in proc.output
     assert job_counts(proc.output) == {"prepare_scene": 3, "simulate": 3, "analyse": 1,
@@ -30,7 +30,7 @@ def test_the_default_preset_is_paper_and_plans_every_design():
 def test_a_preset_chosen_on_the_command_line():
     proc = snakemake("-n", "--forceall", "--cores", "2", "--config", "preset=quick")
     assert proc.returncode == 0, proc.output
-    assert "results/quick/vertical/particles.nc" in proc.output
+    assert "results/quick/vertical/r2/particles.nc" in proc.output
     assert "results/paper/" not in proc.output
 
 
@@ -98,16 +98,16 @@ def test_adding_a_design_is_a_scene_file_and_one_config_line(tmp_path):
 
     proc = snakemake("-n", "--cores", "2", cwd=wf)
     assert proc.returncode == 0, proc.output
-    assert "results/paper/rubble/particles.nc" in proc.output
+    assert "results/paper/rubble/r0/particles.nc" in proc.output
     # four designs: velocity Figs. 2-5, then pressure from Fig. 6
     assert "results/paper/figures/fig05_velocity_rubble.png" in proc.output
     assert "results/paper/figures/fig06_pressure_porous.png" in proc.output
     assert job_counts(proc.output)["simulate"] == 4
 
     # the new design's scene is made and validated with the preset applied
-    proc = snakemake("--cores", "1", "results/paper/rubble/scene.yaml", cwd=wf)
+    proc = snakemake("--cores", "1", "results/paper/rubble/r0/scene.yaml", cwd=wf)
     assert proc.returncode == 0, proc.output
-    made = yaml.safe_load((wf / "results/paper/rubble/scene.yaml").read_text())
+    made = yaml.safe_load((wf / "results/paper/rubble/r0/scene.yaml").read_text())
     assert made["name"] == "rubble" and made["dx"] == 0.01 and made["duration"] == 13.0
     assert made["porous"][0]["drag_coefficient"] == 2.5
     assert made["time_step"]["cfl"] == 0.25  # defaults filled in

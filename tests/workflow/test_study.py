@@ -38,8 +38,8 @@ def test_the_study_plans_two_designs_over_seven_cases():
                 assert f"results/paper/study/{design}/{case}/{f}" in proc.output
         for case in ("dx0.02", "dx0.01"):
             assert f"results/paper/study/{design}/{case}/" not in proc.output
-        assert f"results/quick/{design}/gauges.nc" in proc.output
-        assert f"results/paper/{design}/gauges.nc" in proc.output
+        assert f"results/quick/{design}/r0/gauges.nc" in proc.output
+        assert f"results/paper/{design}/r0/gauges.nc" in proc.output
     assert "results/paper/study/sloping" not in proc.output
     for name in ("speed_accuracy.csv", "speed_accuracy.md", "convergence.csv", "pareto.png",
                  "pareto.pdf"):
@@ -120,7 +120,7 @@ def run(tmp_path_factory):
 def run_dir(wf, case, design):
     # dx0.04 is the test preset's own run, which the study takes
     if case == "dx0.04":
-        return wf / "results/test" / design
+        return wf / "results/test" / design / "r0"
     return wf / "results/test/study" / design / case
 
 

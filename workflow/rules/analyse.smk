@@ -1,6 +1,7 @@
-# Analysis of all designs of a preset together (xarray + dask, open_mfdataset over their
-# gauges.nc): overtopping volume over one shared window, mean discharge, per-wave volumes,
-# the increase over the baseline beside the paper's and Liu et al.'s, and the EurOtop
+# Analysis of all designs and repeats of a preset together (xarray + dask, open_mfdataset
+# over each repeat's gauges.nc): overtopping volume over one shared window with its 95 %
+# interval, mean discharge, per-wave volumes of every repeat, the increase over the
+# baseline with its paired interval beside the paper's and Liu et al.'s, and the EurOtop
 # estimate -> results/{preset}/summary/overtopping.csv (SPEC §5), .md and per_wave.csv;
 # the wave each design was tested with (incident and reflected at the toe, mean level,
 # against Fenton's wave) -> waves.csv.
@@ -8,8 +9,8 @@
 
 rule analyse:
     input:
-        gauges=expand("results/{{preset}}/{variant}/gauges.nc", variant=DESIGN_NAMES),
-        scenes=expand("results/{{preset}}/{variant}/scene.yaml", variant=DESIGN_NAMES),
+        gauges=lambda wc: run_files(wc.preset, "gauges.nc"),
+        scenes=lambda wc: run_files(wc.preset, "scene.yaml"),
     output:
         csv=report(
             "results/{preset}/summary/overtopping.csv",
@@ -37,6 +38,7 @@ rule analyse:
         ),
     params:
         designs=DESIGNS,
+        repeats=lambda wc: repeats(wc.preset),
         baseline=config["baseline"],
         analysis=config["analysis"],
         scheduler=config["dask"]["scheduler"],

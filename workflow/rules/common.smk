@@ -85,26 +85,46 @@ def merge(base, overrides):
     return out
 
 
-def design_scene(variant, preset, extra=None):
+PRESET_WORKFLOW_KEYS = ("repeats",)  # preset keys for the workflow, not scene keys
+
+
+def preset_overrides(preset):
+    """The scene keys a preset overrides (its workflow keys, such as repeats, left out)."""
+    return {k: v for k, v in config["presets"][preset].items()
+            if k not in PRESET_WORKFLOW_KEYS}
+
+
+def repeats(preset):
+    """How many repeats of every design a preset runs (presets.NAME.repeats, default 1)."""
+    return int(config["presets"][preset].get("repeats", 1))
+
+
+def design_scene(variant, preset, extra=None, repeat=0):
     """The validated scene (isph.scene.Scene) of a design with a preset applied, and then
     the scene keys ``extra`` (a study case's); its name is the design's name, so that
-    outputs are labelled by design."""
+    outputs are labelled by design. Repeat k > 0 has ``seed: k`` (its lattice perturbed,
+    isph.particles.perturbed_lattice); repeat 0 is the scene as drawn."""
     path = VARIANT_DIR / f"{variant}.yaml"
     raw = yaml.safe_load(path.read_text())
     isph_scene.from_dict(raw, source=str(path))  # the scene file alone must be valid
-    data = merge(merge(raw, config["presets"][preset]), extra or {})
+    data = merge(merge(raw, preset_overrides(preset)), extra or {})
     data["name"] = variant
+    if int(repeat) > 0:
+        data["seed"] = int(repeat)
     return isph_scene.from_dict(data, source=str(path))
 
 
-def write_scene(variant, preset, out, log=None, extra=None, case=None):
+def write_scene(variant, preset, out, log=None, extra=None, case=None, repeat=0):
     """Write the scene a simulation runs (design + preset [+ a study case's keys
-    ``extra``], defaults filled) to ``out``, and what was applied to ``log``."""
-    sc = design_scene(variant, preset, extra)
+    ``extra``] [+ the repeat's seed], defaults filled) to ``out``, and what was applied
+    to ``log``."""
+    sc = design_scene(variant, preset, extra, repeat)
     note = (f"design '{variant}' with preset '{preset}': {VARIANT_DIR}/{variant}.yaml with "
-            f"presets.{preset} = {config['presets'][preset]} applied")
+            f"presets.{preset} = {preset_overrides(preset)} applied")
     if extra:
         note += f", then study case '{case}' = {extra}"
+    if int(repeat) > 0:
+        note += f", repeat {repeat} (seed {repeat})"
     header = (f"# Scene of {note},\n"
               "# validated and with every default filled in (written by the workflow).\n")
     Path(out).write_text(header + sc.to_yaml())
@@ -124,6 +144,10 @@ def check_config(cfg):
     if cfg["preset"] not in cfg["presets"]:
         config_error(f"preset: '{cfg['preset']}' is not one of the presets "
                      f"({', '.join(cfg['presets'])})")
+    for name, keys in cfg["presets"].items():
+        if "seed" in keys:
+            config_error(f"presets.{name}.seed: the workflow sets each repeat's seed "
+                         "(repeat k has seed k, repeat 0 none); use presets.NAME.repeats")
     for i, d in enumerate(DESIGNS):
         path = VARIANT_DIR / f"{d['name']}.yaml"
         if not path.is_file():
@@ -132,6 +156,9 @@ def check_config(cfg):
             isph_scene.load(path)
         except isph_scene.SceneError as exc:
             config_error(f"designs[{i}]: {exc}")
+        if "seed" in yaml.safe_load(path.read_text()):
+            config_error(f"designs[{i}]: {path} sets seed; the workflow sets each repeat's "
+                         "seed (repeat k has seed k, repeat 0 none)")
         try:
             sc = design_scene(d["name"], cfg["preset"])
         except isph_scene.SceneError as exc:
@@ -159,6 +186,7 @@ def _alternatives(names):
 wildcard_constraints:
     preset=_alternatives(config["presets"]),
     variant=_alternatives(DESIGN_NAMES),
+    repeat=r"\d+",
 
 
 FIELD_KINDS = ("velocity", "pressure", "turbulence")
@@ -187,6 +215,21 @@ def figure_files(preset):
     """Every figure file (PNG and PDF) of a preset."""
     return [f"results/{preset}/figures/{stem}.{ext}"
             for stem in FIGURE_STEMS.values() for ext in ("png", "pdf")]
+
+
+def run_dirs(preset, names=None):
+    """The run folders results/{preset}/{design}/r{k} of every design (or of ``names``) and
+    repeat, design by design."""
+    return [f"results/{preset}/{name}/r{k}" for name in (names or DESIGN_NAMES)
+            for k in range(repeats(preset))]
+
+
+def run_files(preset, filename, repeat=None):
+    """``filename`` (gauges.nc, scene.yaml, …) of every design's runs, all repeats
+    (design-major) or only ``repeat``."""
+    if repeat is not None:
+        return [f"results/{preset}/{name}/r{repeat}/{filename}" for name in DESIGN_NAMES]
+    return [f"{d}/{filename}" for d in run_dirs(preset)]
 
 
 def summary_files(preset):

@@ -1,12 +1,13 @@
 # Figures -> results/{preset}/figures/, PNG for viewing and PDF for papers: Fig. 1 the
-# set-ups (from the scenes alone), then the particle fields of every design (velocity,
+# set-ups (from the scenes alone), then the particle fields of every design (repeat r0) (velocity,
 # pressure, turbulence at wave interaction and overtopping, shared colour scales), the
-# overtopping history and the gauge and probe records.
+# overtopping history (with the per-wave intervals over all repeats) and the gauge and
+# probe records.
 
 
 rule figure_setups:
     input:
-        scenes=expand("results/{{preset}}/{variant}/scene.yaml", variant=DESIGN_NAMES),
+        scenes=lambda wc: run_files(wc.preset, "scene.yaml", repeat=0),
     output:
         **figure_outputs(["setups"]),
     params:
@@ -23,9 +24,9 @@ rule figure_setups:
 
 rule figures:
     input:
-        particles=expand("results/{{preset}}/{variant}/particles.nc", variant=DESIGN_NAMES),
-        gauges=expand("results/{{preset}}/{variant}/gauges.nc", variant=DESIGN_NAMES),
-        scenes=expand("results/{{preset}}/{variant}/scene.yaml", variant=DESIGN_NAMES),
+        particles=lambda wc: run_files(wc.preset, "particles.nc", repeat=0),
+        gauges=lambda wc: run_files(wc.preset, "gauges.nc", repeat=0),
+        scenes=lambda wc: run_files(wc.preset, "scene.yaml", repeat=0),
         summary="results/{preset}/summary/overtopping.csv",
         per_wave="results/{preset}/summary/per_wave.csv",
         waves="results/{preset}/summary/waves.csv",

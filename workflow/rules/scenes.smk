@@ -1,5 +1,6 @@
 # Scenes: each design's scene file with the preset's overrides applied, validated and
-# written out as the scene the simulation runs. Also the validation scenes of
+# written out as the scene the simulation runs, once per repeat (r0 as drawn, repeat k
+# with seed k: its fluid lattice perturbed by at most 0.01 dx). Also the validation scenes of
 # config/scenes/ (still water, dam break, flume), a separate target: `snakemake validation`.
 
 
@@ -7,13 +8,14 @@ rule prepare_scene:
     input:
         "config/variants/{variant}.yaml",
     output:
-        "results/{preset}/{variant}/scene.yaml",
+        "results/{preset}/{variant}/r{repeat}/scene.yaml",
     params:
-        overrides=lambda wc: config["presets"][wc.preset],
+        overrides=lambda wc: preset_overrides(wc.preset),
     log:
-        "results/{preset}/{variant}/prepare_scene.log",
+        "results/{preset}/{variant}/r{repeat}/prepare_scene.log",
     run:
-        write_scene(wildcards.variant, wildcards.preset, output[0], log[0])
+        write_scene(wildcards.variant, wildcards.preset, output[0], log[0],
+                    repeat=int(wildcards.repeat))
 
 
 rule run_scene:

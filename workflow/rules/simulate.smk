@@ -1,19 +1,19 @@
-# One simulation per design and preset: results/{preset}/{variant}/particles.nc and
-# gauges.nc, the solver's progress lines in simulate.log, Snakemake's benchmark (wall time,
-# memory) in benchmark.tsv. `threads` becomes NUMBA_NUM_THREADS, so --cores 2 with one
+# One simulation per design, preset and repeat: results/{preset}/{variant}/r{repeat}/
+# particles.nc and gauges.nc, the solver's progress lines in simulate.log, Snakemake's
+# benchmark (wall time, memory) in benchmark.tsv. `threads` becomes NUMBA_NUM_THREADS, so --cores 2 with one
 # thread per job runs two designs side by side without oversubscribing the cores.
 
 
 rule simulate:
     input:
-        scene="results/{preset}/{variant}/scene.yaml",
+        scene="results/{preset}/{variant}/r{repeat}/scene.yaml",
     output:
-        particles="results/{preset}/{variant}/particles.nc",
-        gauges="results/{preset}/{variant}/gauges.nc",
+        particles="results/{preset}/{variant}/r{repeat}/particles.nc",
+        gauges="results/{preset}/{variant}/r{repeat}/gauges.nc",
     log:
-        "results/{preset}/{variant}/simulate.log",
+        "results/{preset}/{variant}/r{repeat}/simulate.log",
     benchmark:
-        "results/{preset}/{variant}/benchmark.tsv"
+        "results/{preset}/{variant}/r{repeat}/benchmark.tsv"
     threads: config["threads"]["simulate"]
     resources:
         mem_mb=2000,

@@ -8,7 +8,7 @@
 #   results/{preset}/study/speed_accuracy.csv, .md, convergence.csv, pareto.png, .pdf
 #
 # A case whose scene is exactly a preset's scene of the design (dx0.02 = quick, dx0.01 =
-# paper, with the default config) takes that run, results/{P}/{variant}/, instead of running
+# paper, with the default config) takes that run, results/{P}/{variant}/r0/, instead of running
 # it again (`study.reuse_runs`, on by default). The cases are planned by
 # isph.analysis.study.plan and checked in study_plan.smk, before any job: every case's
 # scene must be valid, a bad entry stops with one line naming its key.

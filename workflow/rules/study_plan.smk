@@ -59,7 +59,7 @@ def study_run_dir(preset, variant, case):
         for other in [preset] + [p for p in config["presets"] if p != preset]:
             try:
                 if design_scene(variant, other).data == scene:
-                    return f"results/{other}/{variant}"
+                    return f"results/{other}/{variant}/r0"
             except isph_scene.SceneError:
                 continue
     return f"results/{preset}/study/{variant}/{case}"

@@ -60,7 +60,12 @@ properties:
     type: object
     minProperties: 1
     propertyNames: {$ref: "#/$defs/name"}
-    additionalProperties: {type: object}
+    additionalProperties:
+      type: object
+      properties:
+        # runs of every design: r0 as drawn, repeat k with its fluid lattice perturbed
+        # (scene seed k); the intervals of the summary rest on them
+        repeats: {type: integer, minimum: 1, maximum: 100, default: 1}
   threads:
     type: object
     additionalProperties: false
