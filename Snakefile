@@ -4,9 +4,11 @@
 #   snakemake --cores 2 --config preset=paper
 #   snakemake --cores 2 validation           the validation scenes of config/scenes/
 #   snakemake --cores 2 study                the speed-accuracy study of config `study:`
+#   snakemake --cores 2 sweep                the parametric sweeps of config `sweeps:`
 #   snakemake --report results/report.html   figures and table with captions
 #
-# Stages: scenes (design + preset -> scene.yaml) -> simulate -> analyse -> figures.
+# Stages: scenes (design + preset [+ repeat seed] -> scene.yaml) -> simulate -> analyse ->
+# figures.
 
 from snakemake.utils import min_version
 
@@ -40,3 +42,4 @@ include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analyse.smk"
 include: "workflow/rules/figures.smk"
 include: "workflow/rules/study.smk"
+include: "workflow/rules/sweep.smk"

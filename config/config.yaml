@@ -12,7 +12,8 @@ designs:
   - {name: porous, eurotop: {type: armoured_crown_wall, gamma_f: 0.40}}
   # reference: increase over the baseline in %, the paper's ISPH and Liu et al.'s RANS
   - {name: vertical, eurotop: {type: vertical_wall}, reference: {paper: 55, liu: 45}}
-  # the 1:1.5 impermeable slope, tan(alpha) = 1/1.5
+  # the 1:1.5 impermeable slope, tan(alpha) = 1/1.5 (a breakwater section's armour_slope
+  # takes its place, e.g. in a sweep over the slope)
   - {name: sloping, eurotop: {type: smooth_slope, tan_alpha: 0.6667}, reference: {paper: 105, liu: 100}}
 
 baseline: porous
@@ -66,3 +67,30 @@ study:
   time_step_factors: [0.5, 1.0, 2.0]
   tolerances: [1.0e-4, 1.0e-6, 1.0e-8]
   reuse_runs: true
+
+# Parametric design studies, their own target: `snakemake --cores 2 sweep` (not part of the
+# default run; with the selected preset and its repeats, e.g. --config preset=quick). Each
+# sweep runs `design` over the values of its parameters (dotted scene keys; `combine: grid`
+# for every combination, the default, or `zip`), and compares each point with
+# `compare_with` at the same values (or, where that design does not set the key, with it as
+# it stands; without compare_with, with the design as it stands): the increase is
+# 100 (V_point / V_compared - 1) %. The points are named DESIGN@KEY=VALUE, e.g.
+# vertical@crest_level=0.04. -> results/{preset}/sweeps/{NAME}.csv, .png, .pdf
+sweeps:
+  # the freeboard Rc: the bare caisson's increase over the porous design at each crest level
+  freeboard:
+    design: vertical
+    parameters:
+      breakwater.crest_level: [0.0, 0.02, 0.04, 0.06]
+    compare_with: porous
+  # the armour's slope, 1:1.5 (the paper's) to 1:3, against the porous design as it stands
+  armour_slope:
+    design: porous
+    parameters:
+      breakwater.armour_slope: [1.5, 2.0, 2.5, 3.0]
+  # the wave height: the bare caisson's increase over the porous design for each H
+  wave_height:
+    design: vertical
+    parameters:
+      paddle.height: [0.07, 0.09, 0.105, 0.12]
+    compare_with: porous

@@ -196,3 +196,84 @@ def _backing(wx, wz, wfront, fluid_x, fluid_z, dx):
         score = np.where(tied, to_fluid[near], np.inf)
         choice = near[np.arange(back.size), np.argmin(score, axis=1)]
     return idx_front[choice]
+
+
+TOE_GAUGE_OFFSETS = (0.9, 0.6, 0.3)
+"""Distances (m) seaward of a breakwater's toe of the three toe gauges it adds (for the
+incident and reflected waves, isph.analysis.wave_report)."""
+
+
+class BreakwaterError(ValueError):
+    """A breakwater section whose structure cannot be built; the message names the key."""
+
+
+def breakwater_parts(bw, bed_level, domain):
+    """The pieces of the parametric structure ``bw`` (a scene's ``breakwater`` section,
+    defaults filled; lengths in m, z = 0 the still water, x landward) on a bed at
+    ``bed_level`` (m) inside ``domain`` (the scene's).
+
+    - caisson: a block ``caisson_width`` wide from the bed to ``crest_level``, its front
+      wall at ``wall_x``;
+    - armoured_caisson: the caisson with a porous armour against its front wall, a slope
+      of 1:``armour_slope`` from the toe on the bed up to a berm ``berm_width`` wide at
+      crest level;
+    - sloping_wall: the caisson with the same shape in front of it, impermeable.
+
+    The front wall is at ``wall_x`` (default 0); ``toe_x``, where given, places the toe
+    instead, and where both are given they must agree. Returns a dict: ``solids`` and
+    ``porous`` (lists of scene items), ``overtopping`` ({x, z_min}: the caisson's rear
+    crest edge), ``toe_x`` (m) and ``toe_gauges`` (gauge items at `TOE_GAUGE_OFFSETS`
+    seaward of the toe). Raises `BreakwaterError` naming the key."""
+    kind, crest = bw["type"], float(bw["crest_level"])
+    width = float(bw["caisson_width"])
+    if crest < 0.0:
+        raise BreakwaterError(f"breakwater.crest_level: {crest:g} m puts the crest below "
+                              "the still water (z = 0)")
+    if not bed_level < 0.0:
+        raise BreakwaterError(f"breakwater.bed_level: {bed_level:g} m must lie below the "
+                              "still water (z = 0)")
+    if crest >= domain["zmax"]:
+        raise BreakwaterError(f"breakwater.crest_level: {crest:g} m lies above the domain "
+                              f"(zmax {domain['zmax']:g} m)")
+    armoured = kind in ("armoured_caisson", "sloping_wall")
+    run = (float(bw["armour_slope"]) * (crest - bed_level) + float(bw["berm_width"])
+           if armoured else 0.0)  # horizontal extent of the armour or slope, toe to wall
+    if "wall_x" in bw and "toe_x" in bw:
+        wall = float(bw["wall_x"])
+        implied = float(bw["toe_x"]) + run
+        if abs(implied - wall) > 1e-9:
+            what = "run through the caisson" if implied > wall else "stop short of it"
+            raise BreakwaterError(
+                f"breakwater.toe_x: {bw['toe_x']:g} m with armour_slope "
+                f"{bw['armour_slope']:g} and berm_width {bw['berm_width']:g} m reaches "
+                f"x = {implied:g} m: the armour would {what} (wall_x {wall:g} m)")
+    elif "toe_x" in bw:
+        wall = float(bw["toe_x"]) + run
+    else:
+        wall = float(bw.get("wall_x", 0.0))
+    toe, wall = round(wall - run, 12), round(wall, 12)
+    rear = round(wall + width, 12)
+    if rear >= domain["xmax"]:
+        raise BreakwaterError(f"breakwater.caisson_width: the caisson's rear ({rear:g} m) "
+                              f"lies beyond the domain (xmax {domain['xmax']:g} m)")
+    if toe <= domain["xmin"]:
+        key = "toe_x" if "toe_x" in bw else "armour_slope" if armoured else "wall_x"
+        raise BreakwaterError(f"breakwater.{key}: the structure's toe ({toe:g} m) lies "
+                              f"outside the domain (xmin {domain['xmin']:g} m)")
+    tag = {"source": "breakwater"}
+    solids = [{"polygon": [[wall, bed_level], [rear, bed_level], [rear, crest],
+                           [wall, crest]], **tag}]
+    porous = []
+    if armoured:
+        slope = [[toe, bed_level], [wall, bed_level], [wall, crest],
+                 [wall - float(bw["berm_width"]), crest]]
+        if kind == "sloping_wall":
+            solids.append({"polygon": slope, **tag})
+        else:
+            porous.append({"polygon": slope, "drag_coefficient": bw["drag_coefficient"],
+                           "drag_length": bw["drag_length"], "porosity": bw["porosity"],
+                           **tag})
+    gauges = [{"name": f"toe{toe - d:+.2f}", "x": round(toe - d, 12), "group": "toe", **tag}
+              for d in TOE_GAUGE_OFFSETS]
+    return {"solids": solids, "porous": porous, "overtopping": {"x": rear, "z_min": crest},
+            "toe_x": toe, "toe_gauges": gauges}

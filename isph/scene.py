@@ -141,6 +141,10 @@ def _check_consistency(d):
             raise SceneError(f"paddle.x: {pad['x']} puts the paddle's face inside a solid")
         _check_paddle_travel(pad, d, mid_depth, solids)
     ot = d.get("overtopping")
+    for key in ("x", "z_min"):
+        if ot and key not in ot:
+            raise SceneError(f"overtopping.{key}: required (or a breakwater section, which "
+                             "sets it)")
     if ot and not dom["xmin"] < ot["x"] < dom["xmax"]:
         raise SceneError(f"overtopping.x: {ot['x']} lies outside the domain")
     if ot and ot["return"] == "recirculate" and not pad:
@@ -289,6 +293,12 @@ def from_dict(data, source="<dict>"):
     errors = sorted(validator.iter_errors(data), key=lambda e: (len(e.absolute_path), e.path))
     if errors:
         raise SceneError(_message(errors[0]))
+    if "breakwater" in data:
+        _build_breakwater(data)
+        errors = sorted(validator.iter_errors(data),
+                        key=lambda e: (len(e.absolute_path), e.path))
+        if errors:
+            raise SceneError(f"breakwater: what it builds is not valid: {_message(errors[0])}")
     _fill_defaults(SCHEMA, data)
     _check_consistency(data)
     _fill_paddle_order(data)
@@ -299,6 +309,44 @@ def from_dict(data, source="<dict>"):
     if problem is not None:
         raise SceneError(problem)
     return scene
+
+
+def _build_breakwater(d):
+    """Replace what an earlier load built from ``d["breakwater"]`` (items with ``source:
+    breakwater``) by what it builds now (isph.geometry.breakwater_parts), in place: the
+    caisson and slope after the scene's own solids, the armour after its porous zones,
+    the overtopping line's x and z_min, and three toe gauges where the scene has none."""
+    from .geometry import BreakwaterError, breakwater_parts
+
+    bw = copy.deepcopy(d["breakwater"])
+    _fill_defaults(SCHEMA["properties"]["breakwater"], bw)
+    ot = d.get("overtopping") or {}
+    if ot.get("source") != "breakwater":
+        for key in ("x", "z_min"):
+            if key in ot:
+                raise SceneError(f"overtopping.{key}: the breakwater section sets it (the "
+                                 "caisson's rear crest edge); leave it out")
+    bed = bw.get("bed_level")
+    if bed is None:
+        if not d.get("paddle"):
+            raise SceneError("breakwater.bed_level: required in a scene without a paddle")
+        bed = -float(d["paddle"]["depth"])
+    try:
+        parts = breakwater_parts(bw, float(bed), d["domain"])
+    except BreakwaterError as exc:
+        raise SceneError(str(exc)) from None
+
+    def own(items):
+        return [item for item in items if item.get("source") != "breakwater"]
+
+    d["solids"] = own(d.get("solids", [])) + parts["solids"]
+    d["porous"] = own(d.get("porous", [])) + parts["porous"]
+    gauges = own(d.get("gauges", []))
+    if not any(g.get("group") == "toe" for g in gauges):
+        gauges += parts["toe_gauges"]
+    d["gauges"] = gauges
+    d["overtopping"] = {**{k: v for k, v in ot.items() if k not in ("x", "z_min")},
+                        **parts["overtopping"], "source": "breakwater"}
 
 
 def _paddle_order(pad, g):

@@ -13,3 +13,12 @@ study:
   resolutions: [0.05, 0.045, 0.04]
   time_step_factors: [2.0]
   tolerances: [1.0e-4]
+# A sweep on the test preset (`snakemake --cores 2 --configfile config/test/config.yaml
+# results/test/sweeps/crest.csv`): two crest levels of the bare caisson against the porous
+# design at the same levels.
+sweeps:
+  crest:
+    design: vertical
+    parameters:
+      breakwater.crest_level: [0.02, 0.04]
+    compare_with: porous

@@ -15,13 +15,20 @@ fluid_regions:
   - box: [-5.12, -0.28, 0.0, 0.0]          # still water, depth d = 0.28 m, paddle to wall
 solids:
   - polygon: [[-5.3, -0.35], [0.7, -0.35], [0.7, -0.28], [-5.3, -0.28]]   # flume bed
-  - polygon: [[0.0, -0.28], [0.18, -0.28], [0.18, 0.02], [0.0, 0.02]]     # caisson 0.18 x 0.30 m, crest +0.02 m
-porous:
-  # armour layer against the front wall: 1:1.5 slope, 0.05 m berm at crest level
-  - polygon: [[-0.50, -0.28], [0.0, -0.28], [0.0, 0.02], [-0.05, 0.02]]
-    drag_coefficient: 1.25   # C_D of eq 5, the paper's value
-    drag_length: 0.01        # L of eq 5 (m): the paper's DX where C_D was set, fixed for every dx
-    porosity: 0.5            # the experiment's; does not enter eq 5
+# the structure, built on the bed (z = -0.28 m, the paddle's depth): a caisson 0.18 m wide
+# with its front wall at x = 0 and its crest 0.02 m above the still water, and against the
+# wall a porous armour, a 1:1.5 slope from its toe (x = -0.50 m) to a 0.05 m berm at crest
+# level. It also sets the overtopping line (the caisson's rear crest edge, x = 0.18 m).
+breakwater:
+  type: armoured_caisson
+  crest_level: 0.02          # m above the still water: the freeboard Rc
+  caisson_width: 0.18
+  wall_x: 0.0
+  armour_slope: 1.5          # 1:1.5
+  berm_width: 0.05
+  drag_coefficient: 1.25     # C_D of eq 5, the paper's value
+  drag_length: 0.01          # L of eq 5 (m): the paper's DX where C_D was set, fixed for every dx
+  porosity: 0.5              # the experiment's; does not enter eq 5
 # the paper's wave: regular, T = 1.4 s, H = 0.105 m (Ursell number 21: second-order
 # paddle motion, the default above 5), absorbing piston paddle
 paddle: {x: -5.12, height: 0.105, period: 1.4, depth: 0.28, ramp_periods: 2, absorbing: true,
@@ -39,10 +46,11 @@ probes:                      # on the caisson's front wall, half a spacing in fr
   - {name: wall_z-0.2, x: -0.005, z: -0.2}
   - {name: wall_z-0.1, x: -0.005, z: -0.1}
   - {name: wall_z0.0, x: -0.005, z: 0.0}
-# water crossing the vertical through the caisson's rear crest edge above the crest overtops;
-# once landed behind the caisson it is pumped back through the paddle face, so that the
-# flume keeps its still-water level (and the design its freeboard)
-overtopping: {x: 0.18, z_min: 0.02, return: recirculate}
+# water crossing the vertical through the caisson's rear crest edge above the crest overtops
+# (the line comes from the breakwater section); once landed behind the caisson it is pumped
+# back through the paddle face, so that the flume keeps its still-water level (and the
+# design its freeboard)
+overtopping: {return: recirculate}
 physics: {turbulence: sps, smagorinsky: 0.1}
 # surface particles closer than half a spacing stop approaching (docs/method.md, free surface)
 free_surface: {collision_distance: 0.5}

@@ -13,8 +13,10 @@ fluid_regions:
   - box: [-5.12, -0.28, 0.0, 0.0]          # still water, depth d = 0.28 m, paddle to wall
 solids:
   - polygon: [[-5.3, -0.35], [0.7, -0.35], [0.7, -0.28], [-5.3, -0.28]]   # flume bed
-  - polygon: [[0.0, -0.28], [0.18, -0.28], [0.18, 0.02], [0.0, 0.02]]     # caisson 0.18 x 0.30 m, crest +0.02 m
-  - polygon: [[-0.50, -0.28], [0.0, -0.28], [0.0, 0.02], [-0.05, 0.02]]   # 1:1.5 slope, 0.05 m berm, impermeable
+# the structure (see porous.yaml): the caisson with the armour's shape in front of it made
+# solid, a 1:1.5 slope from x = -0.50 m to a 0.05 m berm at crest level
+breakwater: {type: sloping_wall, crest_level: 0.02, caisson_width: 0.18, wall_x: 0.0,
+             armour_slope: 1.5, berm_width: 0.05}
 # the paper's wave: regular, T = 1.4 s, H = 0.105 m (Ursell number 21: second-order
 # paddle motion, the default above 5), absorbing piston paddle
 paddle: {x: -5.12, height: 0.105, period: 1.4, depth: 0.28, ramp_periods: 2, absorbing: true,
@@ -35,7 +37,7 @@ probes:                      # on the slope's face (the caisson wall is behind i
 # water crossing the vertical through the caisson's rear crest edge above the crest overtops;
 # once landed behind the caisson it is pumped back through the paddle face, so that the
 # flume keeps its still-water level (and the design its freeboard)
-overtopping: {x: 0.18, z_min: 0.02, return: recirculate}
+overtopping: {return: recirculate}   # the line: the caisson's rear crest edge
 physics: {turbulence: sps, smagorinsky: 0.1}
 # surface particles closer than half a spacing stop approaching (docs/method.md, free surface)
 free_surface: {collision_distance: 0.5}

@@ -13,7 +13,9 @@ fluid_regions:
   - box: [-5.12, -0.28, 0.0, 0.0]          # still water, depth d = 0.28 m, paddle to wall
 solids:
   - polygon: [[-5.3, -0.35], [0.7, -0.35], [0.7, -0.28], [-5.3, -0.28]]   # flume bed
-  - polygon: [[0.0, -0.28], [0.18, -0.28], [0.18, 0.02], [0.0, 0.02]]     # caisson 0.18 x 0.30 m, crest +0.02 m
+# the structure (see porous.yaml): the caisson alone, 0.18 m wide, its front wall at x = 0
+# and its crest 0.02 m above the still water
+breakwater: {type: caisson, crest_level: 0.02, caisson_width: 0.18, wall_x: 0.0}
 # the paper's wave: regular, T = 1.4 s, H = 0.105 m (Ursell number 21: second-order
 # paddle motion, the default above 5), absorbing piston paddle
 paddle: {x: -5.12, height: 0.105, period: 1.4, depth: 0.28, ramp_periods: 2, absorbing: true,
@@ -34,7 +36,7 @@ probes:                      # on the caisson's front wall, half a spacing in fr
 # water crossing the vertical through the caisson's rear crest edge above the crest overtops;
 # once landed behind the caisson it is pumped back through the paddle face, so that the
 # flume keeps its still-water level (and the design its freeboard)
-overtopping: {x: 0.18, z_min: 0.02, return: recirculate}
+overtopping: {return: recirculate}   # the line: the caisson's rear crest edge
 physics: {turbulence: sps, smagorinsky: 0.1}
 # surface particles closer than half a spacing stop approaching (docs/method.md, free surface)
 free_surface: {collision_distance: 0.5}

@@ -121,10 +121,16 @@ def from_scene(scene, settings, still_water_level=0.0):
     ``settings`` (``{type: ..., coefficients...}``), or NaN when ``settings`` is empty.
 
     Rc = overtopping.z_min − still-water level (0 by the axes of SPEC §3), H and T from
-    the paddle, g from the scene's gravity."""
+    the paddle, g from the scene's gravity; for a smooth slope whose scene has a
+    sloping_wall breakwater, tan α = 1/armour_slope of that section (the settings'
+    tan_alpha is for a slope drawn as a polygon)."""
     if not settings:
         return float("nan")
     params = {k: v for k, v in settings.items() if k != "type"}
+    bw = scene.get("breakwater") or {}
+    if settings["type"] == "smooth_slope" and bw.get("type") == "sloping_wall":
+        # the structure's own slope, 1:armour_slope, in place of the settings' tan_alpha
+        params["tan_alpha"] = 1.0 / float(bw.get("armour_slope", 1.5))
     try:
         freeboard = scene["overtopping"]["z_min"] - still_water_level
         height, period = scene["paddle"]["height"], scene["paddle"]["period"]

@@ -15,7 +15,8 @@ $defs:
     items: {$ref: "#/$defs/point"}
     minItems: 3
 properties:
-  name: {type: string, pattern: "^[A-Za-z0-9_.-]+$"}
+  # letters, digits and _ . - (and @ = , + of a sweep's point, e.g. porous@crest_level=0.04)
+  name: {type: string, pattern: "^[A-Za-z0-9_.@=,+-]+$"}
   dx: {type: number, exclusiveMinimum: 0}
   h_factor: {type: number, minimum: 1.0, maximum: 2.0, default: 1.2}
   duration: {type: number, exclusiveMinimum: 0}
@@ -64,6 +65,9 @@ properties:
       required: [polygon]
       properties:
         polygon: {$ref: "#/$defs/polygon"}
+        # set on what a breakwater section built (isph.geometry.breakwater_parts), which
+        # is rebuilt from the section each time the scene is loaded
+        source: {const: breakwater}
   porous:
     type: array
     default: []
@@ -83,6 +87,29 @@ properties:
         stone_diameter: {type: number, exclusiveMinimum: 0}
         forchheimer_alpha: {type: number, minimum: 0, default: 1000.0}
         forchheimer_beta: {type: number, minimum: 0, default: 1.1}
+        # set on what a breakwater section built (isph.geometry.breakwater_parts), which
+        # is rebuilt from the section each time the scene is loaded
+        source: {const: breakwater}
+  # a parametric structure (isph.geometry.breakwater_parts): on the bed, its caisson's
+  # front wall at wall_x (or the armour's toe at toe_x), the crest crest_level above the
+  # still water (z = 0); it adds the solids, the porous armour, the overtopping line at
+  # the caisson's rear crest edge and, where the scene has none, three toe gauges
+  breakwater:
+    type: object
+    additionalProperties: false
+    required: [type, crest_level]
+    properties:
+      type: {enum: [caisson, armoured_caisson, sloping_wall]}
+      crest_level: {type: number}                                # m above the still water
+      caisson_width: {type: number, exclusiveMinimum: 0, default: 0.18}   # m
+      wall_x: {type: number}          # x of the caisson's front wall, m [0, or from toe_x]
+      toe_x: {type: number}           # x of the armour's or slope's toe, m
+      bed_level: {type: number}       # z of the bed, m [-paddle.depth]
+      armour_slope: {type: number, exclusiveMinimum: 0, default: 1.5}   # cot(alpha), 1:N
+      berm_width: {type: number, minimum: 0, default: 0.05}     # at the crest, m
+      porosity: {type: number, exclusiveMinimum: 0, maximum: 1, default: 0.5}
+      drag_coefficient: {type: number, minimum: 0, default: 1.25}
+      drag_length: {type: number, exclusiveMinimum: 0, default: 0.01}   # m, eq 5's L
   paddle:
     type: object
     additionalProperties: false
@@ -112,6 +139,9 @@ properties:
         # of three or more in front of the structure, for the incident and reflected
         # waves) or level (the mean water level, far from the structure)
         group: {enum: [toe, level]}
+        # set on what a breakwater section built (isph.geometry.breakwater_parts), which
+        # is rebuilt from the section each time the scene is loaded
+        source: {const: breakwater}
   probes:
     type: array
     default: []
@@ -126,13 +156,16 @@ properties:
   overtopping:
     type: object
     additionalProperties: false
-    required: [x, z_min]
+    # x and z_min are required unless a breakwater section sets them (isph/scene.py)
     properties:
       x: {type: number}
       z_min: {type: number}
       # what becomes of water that has landed behind the structure: it leaves (none) or
       # is pumped back through the paddle face (recirculate; needs a paddle)
       return: {enum: [none, recirculate], default: none}
+      # set on what a breakwater section built (isph.geometry.breakwater_parts), which
+      # is rebuilt from the section each time the scene is loaded
+      source: {const: breakwater}
   physics:
     type: object
     additionalProperties: false

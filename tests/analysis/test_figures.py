@@ -16,7 +16,10 @@ VARIANTS = Path(__file__).parents[2] / "config" / "variants"
 
 
 def scene(name):
-    return yaml.safe_load((VARIANTS / f"{name}.yaml").read_text())
+    """A design's scene as the workflow writes it (its breakwater built)."""
+    from isph.scene import load
+
+    return load(VARIANTS / f"{name}.yaml").data
 
 
 def test_still_water_crossing_of_the_designs():

@@ -10,7 +10,7 @@ $defs:
   name:
     type: string
     pattern: "^[A-Za-z0-9_.-]+$"
-    not: {enum: [summary, figures, scenes, study]}
+    not: {enum: [summary, figures, scenes, study, sweeps]}
   percent: {type: number}
   positive_list:
     type: array
@@ -152,6 +152,32 @@ properties:
       reuse_runs:
         description: >-
           a case whose scene is exactly a preset's scene of the design takes that preset's
-          run (results/PRESET/DESIGN/) instead of running it again
+          run (results/PRESET/DESIGN/r0/) instead of running it again
         type: boolean
         default: true
+  sweeps:
+    description: >-
+      parametric design studies (`snakemake --cores 2 sweep`), run with the selected
+      preset: a design over a grid or zipped lists of scene parameters, each point compared
+      with another design at the same values (isph.analysis.sweep)
+    type: object
+    default: {}
+    propertyNames: {$ref: "#/$defs/name"}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [design, parameters]
+      properties:
+        design: {$ref: "#/$defs/name"}
+        compare_with: {$ref: "#/$defs/name"}
+        combine: {enum: [grid, zip], default: grid}
+        parameters:
+          description: dotted scene key -> list of values, e.g. breakwater.crest_level
+          type: object
+          minProperties: 1
+          propertyNames:
+            pattern: "^[A-Za-z_][A-Za-z0-9_]*(\\.([A-Za-z_][A-Za-z0-9_]*|[0-9]+))*$"
+          additionalProperties:
+            type: array
+            minItems: 1
+            items: {type: [number, string, boolean]}
