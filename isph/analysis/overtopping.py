@@ -304,17 +304,21 @@ def _cell(row, column, kind):
 
 
 def _inside_note(table, baseline):
-    """One sentence per reference: for which designs it lies in the interval."""
+    """One clause per reference: the designs whose interval holds it, and those whose
+    interval does not."""
     out = []
     for key, who in (("paper", "the paper's ISPH"), ("liu", "Liu et al.'s RANS")):
         col = f"{key}_inside_ci"
         if col not in table:
             continue
         rows = table[(table["variant"] != baseline) & table[col].notna()]
-        if len(rows):
-            parts = [f"{r['variant']} {'inside' if r[col] else 'outside'}"
-                     for _, r in rows.iterrows()]
-            out.append(f"{who} increase lies {', '.join(parts)} the interval")
+        inside = [r["variant"] for _, r in rows.iterrows() if r[col]]
+        outside = [r["variant"] for _, r in rows.iterrows() if not r[col]]
+        parts = ([f"inside the interval for {', '.join(inside)}"] if inside else []) + \
+                ([f"outside it for {', '.join(outside)}" if inside else
+                  f"outside the interval for {', '.join(outside)}"] if outside else [])
+        if parts:
+            out.append(f"{who} increase lies {' and '.join(parts)}")
     return "; ".join(out)
 
 
@@ -326,6 +330,11 @@ def to_markdown(table, window, baseline, title="Overtopping"):
              "|" + "|".join("---" if i == 0 else "---:" for i in range(len(head))) + "|"]
     for _, row in table.iterrows():
         cells = [_cell(row, c, kind) for c, _, kind in MARKDOWN_COLUMNS]
+        if row["variant"] == baseline:  # its increases are 0 by definition
+            for i, (c, _, _) in enumerate(MARKDOWN_COLUMNS):
+                if c in ("increase_pct", "paper_increase_pct", "liu_increase_pct",
+                         "eurotop_increase_pct"):
+                    cells[i] = "baseline" if c == "increase_pct" else "–"
         lines.append("| " + " | ".join(cells) + " |")
     n_rep = int(table["n_repeats"].iloc[0]) if "n_repeats" in table else 1
     note = _inside_note(table, baseline)

@@ -13,13 +13,13 @@ assumed not to be correlated, which docs/validation.md checks against the spread
 repeats.
 
 With the few units a run gives (five waves per repeat in the paper preset) the plain
-percentile and BCa intervals are too narrow: on lognormal per-wave volumes their nominal
-95 % covers the true increase only 83 % of the time with 5 units and 90 % with 15
-(tests/analysis/test_uncertainty.py). The percentile interval is therefore taken at the
+percentile and BCa intervals are too narrow: on lognormal per-wave volumes the plain
+percentile's nominal 95 % covers the true increase only 83 % of the time with 5 units and
+91 % with 15 (the records of tests/analysis/test_uncertainty.py). The percentile interval is therefore taken at the
 expanded level of Hesterberg (2015, Am. Stat. 69(4), "What teachers should know about the
 bootstrap", §5): the level whose normal quantile is √(n/(n−1)) t_{n−1} of the nominal one,
 which widens the interval as Student's t does a mean's (nominal 95 %: 99.8 % with 5 units,
-97.4 % with 15, 96.2 % with 30). The coverage is then 91–96 % from 5 to 30 units.
+97.4 % with 15, 96.2 % with 30). The coverage is then 90–96 % from 5 to 30 units.
 
 Every interval is reproducible: the resampling draws from a fixed seed.
 """

@@ -183,6 +183,8 @@ def test_summary_table_has_the_spec_columns_and_references():
     assert ("| sloping | 0.0123 [0.0123, 0.0123] | +105 % [+105, +105] | +105 % | +100 % | "
             "0.00146 | – | – |") in md
     assert not rows.loc["vertical", "liu_inside_ci"]  # 45 % is outside [55, 55]
+    assert "| porous | 0.006 [0.006, 0.006] | baseline | – | – | 0.000714 |" in md
+    assert ("Liu et al.'s RANS increase lies outside the interval for vertical" in md)
     assert rows["paper_inside_ci"].isna()["porous"]  # the baseline is not compared
     assert "4.41–12.81 s" in md and "irregular waves" in md
 
