@@ -43,7 +43,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 import pandas as pd
 
-from . import convergence, overtopping
+from . import convergence, overtopping, uncertainty
 
 SERIES = ("resolution", "time_step", "tolerance")
 
@@ -58,7 +58,7 @@ CONVERGENCE_COLUMNS = (
     "quantity", "design", "dx_fine_m", "dx_medium_m", "dx_coarse_m", "phi_fine",
     "phi_medium", "phi_coarse", "r21", "r32", "ratio", "convergence", "order",
     "extrapolated", "approx_error_pct", "extrapolated_error_pct", "gci_fine_pct",
-    "uncertainty", "reference", "reference_value", "note",
+    "uncertainty", "fine_ci_low", "fine_ci_high", "reference", "reference_value", "note",
 )
 
 # observed orders outside this range get a note: the ISPH discretisation is nominally of
@@ -302,13 +302,17 @@ def _relative_pct(value, reference):
     return 100.0 * (value - reference) / reference
 
 
-def speed_accuracy(cases, designs, baseline, volumes, costs, window):
+def speed_accuracy(cases, designs, baseline, volumes, costs, window, wave_volumes=None):
     """The study's tables ``(table, conv)``.
 
     ``cases``: the `Case` list of `plan`; ``designs``: design names (``baseline`` among
     them); ``volumes``: {(case name, design): volume over ``window``, m²}; ``costs``:
     {(case name, design): {"cpu_time_s", "wall_time_s", "max_rss_mb", "n_steps", "particles",
-    "solver_wall_time_s"}}; ``window``: the shared `overtopping.Window`.
+    "solver_wall_time_s"}}; ``window``: the shared `overtopping.Window`; ``wave_volumes``
+    (optional): {(case name, design): the per-wave volumes over ``window``, m²}, from
+    which each quantity's 95 % interval at the finest spacing is given beside its GCI
+    (``fine_ci_low``/``fine_ci_high``, `isph.analysis.uncertainty` over that run's waves;
+    NaN without them).
 
     ``table``: one row per case and design, `TABLE_COLUMNS`; ``conv``: one row per
     quantity of the resolution series (each design's volume, each other design's
@@ -333,6 +337,17 @@ def speed_accuracy(cases, designs, baseline, volumes, costs, window):
         row = convergence_row("increase_pct", d, dx, [increase[(c.name, d)] for c in res])
         conv_rows.append(row)
         ref_increase[d] = row["reference_value"]
+    finest = min(res, key=lambda c: c.dx) if res else None
+    for row in conv_rows:
+        row["fine_ci_low"] = row["fine_ci_high"] = math.nan
+        if not wave_volumes or finest is None or not window.n_waves:
+            continue
+        own = wave_volumes[(finest.name, row["design"])]
+        if row["quantity"] == "overtopping_volume_m2":
+            ci = uncertainty.volume_interval(own, window.n_waves)
+        else:
+            ci = uncertainty.increase_interval(own, wave_volumes[(finest.name, baseline)])
+        row["fine_ci_low"], row["fine_ci_high"] = ci
     rows = []
     for c in cases:
         for d in designs:
@@ -390,6 +405,13 @@ def _f(value, fmt, unit=""):
     return format(value, fmt) + (f" {unit}" if unit else "")
 
 
+def _ci(row, unit):
+    low, high = row.get("fine_ci_low", math.nan), row.get("fine_ci_high", math.nan)
+    if math.isnan(low) or math.isnan(high):
+        return "–"
+    return f"[{low:.4g}, {high:.4g}]{' ' + unit if unit else ''}"
+
+
 def to_markdown(table, conv, window, baseline, title="Speed and accuracy"):
     """The study as Markdown: the cases (cost, volume, increase, errors), the convergence
     of each quantity, the window and how to read them."""
@@ -410,8 +432,9 @@ def to_markdown(table, conv, window, baseline, title="Speed and accuracy"):
             f"{_f(r['volume_error_pct'], '+.1f', '%')} | {inc} | "
             f"{_f(r['increase_error_pp'], '+.1f', 'pp')} |")
     lines += ["", "| quantity | design | dx fine/medium/coarse (m) | values | convergence | "
-              "order p | extrapolated | GCI fine | uncertainty (±) | note |",
-              "|---|---|---|---|---|---:|---:|---:|---:|---|"]
+              "order p | extrapolated | GCI fine | uncertainty (±) | 95 % interval, finest "
+              "(its waves) | note |",
+              "|---|---|---|---|---|---:|---:|---:|---:|---:|---|"]
     for _, r in conv.iterrows():
         unit = QUANTITY_UNITS.get(r["quantity"], "")
         values = ", ".join(_f(r[k], ".4g") for k in ("phi_fine", "phi_medium", "phi_coarse"))
@@ -420,7 +443,7 @@ def to_markdown(table, conv, window, baseline, title="Speed and accuracy"):
             f"{r['dx_coarse_m']:g} | {values} | {r['convergence']} | "
             f"{_f(r['order'], '.2f')} | "
             f"{_f(r['extrapolated'], '.4g')} | {_f(r['gci_fine_pct'], '.1f', '%')} | "
-            f"{_f(r['uncertainty'], '.3g', unit)} | {r['note']} |")
+            f"{_f(r['uncertainty'], '.3g', unit)} | {_ci(r, unit)} | {r['note']} |")
     lines += [
         "",
         f"Analysis window: {window.start:.2f}–{window.end:.2f} s ({window.rule}; "
@@ -431,7 +454,9 @@ def to_markdown(table, conv, window, baseline, title="Speed and accuracy"):
         "Richardson-extrapolated value of the resolution series where it converges "
         "monotonically, else the finest case (convergence table). GCI: Roache's grid "
         "convergence index of the finest spacing (F_s = 1.25); uncertainty = GCI × |finest "
-        "value|. CPU time, wall time and memory: Snakemake's benchmark of each simulation "
+        "value|, the numerical error; beside it the 95 % interval of the finest case over "
+        "its own waves (bootstrap, the increase paired wave by wave), the scatter between "
+        "waves. CPU time, wall time and memory: Snakemake's benchmark of each simulation "
         "job (start-up and numba cache load included); the jobs run on one thread, so the "
         "CPU time is the wall time the job takes on an idle core. * on the Pareto front "
         "of the design's volume error against CPU time.",

@@ -334,3 +334,24 @@ def test_the_figure_of_a_study_without_any_error():
     assert [t.get_text() for t in fig.axes[0].texts] == [
         "no finite error: no reference value\n(no overtopping, or see convergence.csv)"]
     assert isinstance(table, pd.DataFrame)
+
+
+def test_the_finest_case_has_its_interval_over_its_waves_beside_the_gci():
+    cases, volumes, costs, window = synthetic_study()
+    rng = np.random.default_rng(5)
+    share = rng.lognormal(0.0, 0.2, 5)  # five waves, each split alike in every design
+    waves = {key: v * share / share.sum() * rng.lognormal(0.0, 0.05, 5)
+             for key, v in volumes.items()}
+    _, conv = study.speed_accuracy(cases, ["porous", "vertical"], "porous", volumes, costs,
+                                   window, wave_volumes=waves)
+    rows = conv.set_index(["quantity", "design"])
+    vol = rows.loc[("overtopping_volume_m2", "porous")]
+    mean = 5 * np.mean(waves[("dx0.01", "porous")])
+    assert vol["fine_ci_low"] < mean < vol["fine_ci_high"]
+    inc = rows.loc[("increase_pct", "vertical")]
+    fine = 100 * (waves[("dx0.01", "vertical")].sum() / waves[("dx0.01", "porous")].sum() - 1)
+    assert inc["fine_ci_low"] < fine < inc["fine_ci_high"]
+    md = study.to_markdown(*study.speed_accuracy(cases, ["porous", "vertical"], "porous",
+                                                 volumes, costs, window, waves), window,
+                           "porous")
+    assert "95 % interval, finest (its waves)" in md

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import yaml
 
-from isph.analysis import figures, study
+from isph.analysis import figures, overtopping, study
 
 log = logging.getLogger("study")
 
@@ -39,8 +39,9 @@ def main():
     log.info("window %.3f-%.3f s (%s), %d waves of T = %g s", window.start, window.end,
              window.rule, window.n_waves, window.period)
     volumes = study.window_volumes(records, window)
+    waves = {k: overtopping.wave_volumes(t, v, window) for k, (t, v) in records.items()}
     table, conv = study.speed_accuracy(cases, list(p.designs), p.baseline, volumes, costs,
-                                       window)
+                                       window, wave_volumes=waves)
     out = snakemake.output
     table.to_csv(out.csv, index=False, float_format="%.10g")
     conv.to_csv(out.convergence, index=False, float_format="%.10g")
