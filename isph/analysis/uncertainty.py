@@ -33,6 +33,7 @@ from scipy import stats
 CONFIDENCE = 0.95
 N_RESAMPLES = 9999
 SEED = 20120101  # the resampling's seed: the same table on every machine
+UNBOUNDED = 1e12  # an increase (%) past any finite one; reported as inf
 
 
 def expanded_level(confidence, n):
@@ -53,8 +54,7 @@ def _bootstrap(samples, statistic, paired, confidence, n_resamples, seed):
         value = float(statistic(*samples))
         return value, value
     with warnings.catch_warnings():
-        # resamples whose baseline has no volume give a NaN ratio; they are left out
-        warnings.simplefilter("ignore")
+        warnings.simplefilter("ignore")  # scipy's notes on degenerate resamples
         res = stats.bootstrap(samples, statistic, paired=paired, vectorized=True,
                               confidence_level=expanded_level(confidence, n),
                               n_resamples=n_resamples, method="percentile",
@@ -99,9 +99,13 @@ def increase_interval(wave_volumes, baseline_wave_volumes, confidence=CONFIDENCE
     def ratio(sample, base, axis=-1):
         total = np.sum(base, axis=axis)
         with np.errstate(divide="ignore", invalid="ignore"):
-            return 100.0 * (np.sum(sample, axis=axis) / total - 1.0)
+            r = 100.0 * (np.sum(sample, axis=axis) / total - 1.0)
+        # a resample whose baseline waves have no volume at all: no finite increase,
+        # counted as larger than any (UNBOUNDED), so that it widens the upper end
+        return np.where(total > 0, r, UNBOUNDED)
 
-    return _bootstrap((v, b), ratio, True, confidence, n_resamples, seed)
+    low, high = _bootstrap((v, b), ratio, True, confidence, n_resamples, seed)
+    return low if low < UNBOUNDED else math.inf, high if high < UNBOUNDED else math.inf
 
 
 def inside(value, low, high):

@@ -77,6 +77,14 @@ def test_undefined_intervals_are_nan():
         unc.increase_interval([1.0, 2.0], [1.0, 2.0, 3.0])
 
 
+def test_a_baseline_with_dry_waves_leaves_the_interval_open_above():
+    # two of five baseline waves overtop nothing: some resamples have no baseline volume
+    v = np.array([2.0, 3.0, 2.5, 1.0, 1.5]) * 1e-3
+    b = np.array([1.0, 0.0, 0.0, 0.5, 1.5]) * 1e-3
+    low, high = unc.increase_interval(v, b)
+    assert high == math.inf and math.isfinite(low) and low < unc.increase(v, b)
+
+
 def test_the_interval_is_reproducible():
     v, b = synthetic(np.random.default_rng(3), 10)
     assert unc.increase_interval(v, b) == unc.increase_interval(v, b)
