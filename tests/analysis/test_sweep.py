@@ -82,3 +82,13 @@ def test_the_table_gives_each_point_its_increase_over_its_comparison():
         table["overtopping_volume_m2"].iloc[2] / 1.1, rel=1e-9)
     fig = sweep.sweep_figure(table, ["breakwater.crest_level"])
     assert fig.axes[0].get_xlabel() == "breakwater.crest_level (m)"
+
+
+def test_a_sweep_of_an_unknown_design_or_a_workflow_key_is_refused():
+    with pytest.raises(sweep.SweepError, match="sweeps.s.design: 'rubble' is not one of"):
+        sweep.plan("s", {"design": "rubble", "parameters": {"paddle.height": [0.1]}}, RAW)
+    with pytest.raises(sweep.SweepError, match="sweeps.s.compare_with: 'rubble'"):
+        sweep.plan("s", {"design": "porous", "compare_with": "rubble",
+                         "parameters": {"paddle.height": [0.1]}}, RAW)
+    with pytest.raises(sweep.SweepError, match="sweeps.s.parameters.seed: the workflow"):
+        sweep.plan("s", {"design": "porous", "parameters": {"seed": [1, 2]}}, RAW)

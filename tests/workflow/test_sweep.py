@@ -56,8 +56,6 @@ BAD_SWEEPS = [
      "point porous@toe_x=-0.3) with preset 'paper': breakwater.toe_x: -0.3 m with "
      "armour_slope 1.5 and berm_width 0.05 m reaches x = 0.2 m: the armour would run "
      "through the caisson"),
-    ({"design": "rubble", "parameters": {"paddle.height": [0.1]}},
-     "config: sweeps.bad.design: 'rubble' is not one of the designs"),
     ({"design": "porous", "combine": "zip",
       "parameters": {"paddle.height": [0.1, 0.12], "breakwater.crest_level": [0.02]}},
      "config: sweeps.bad.parameters: zipped lists differ in length"),
@@ -79,11 +77,13 @@ def test_a_bad_sweep_is_refused_naming_the_sweep_and_the_parameter(tmp_path, bad
 @pytest.fixture(scope="module")
 def sweep_run(tmp_path_factory):
     """The test config's sweep `crest` (two crest levels of the caisson against the
-    porous design) on the test preset, two repeats, 1 simulated second."""
+    porous design) on the test preset, shortened to 1 simulated second and one repeat to
+    keep the suite short (the repeats are pooled as in the summary, which
+    test_end_to_end.py checks with two)."""
     wf = workflow_copy(tmp_path_factory.mktemp("sweep") / "wf")
     (wf / "short.yaml").write_text(
         "presets:\n  test: {dx: 0.04, duration: 1.0, output_interval: 0.1, "
-        "gauge_interval: 0.02, repeats: 2}\n")
+        "gauge_interval: 0.02, repeats: 1}\n")
     proc = snakemake("results/test/sweeps/crest.csv", "--cores", "2", "--configfile",
                      "config/test/config.yaml", "short.yaml", cwd=wf)
     assert proc.returncode == 0, proc.output
@@ -93,27 +93,27 @@ def sweep_run(tmp_path_factory):
 def test_the_test_sweep_runs_end_to_end(sweep_run):
     wf, proc = sweep_run
     # vertical@0.02 and porous@0.02 are the designs as they stand: their own runs
-    assert job_counts(proc.output)["simulate_sweep"] == 2 * 2
-    assert job_counts(proc.output)["simulate"] == 2 * 2
+    assert job_counts(proc.output)["simulate_sweep"] == 2
+    assert job_counts(proc.output)["simulate"] == 2
     table = pd.read_csv(wf / "results/test/sweeps/crest.csv")
     assert list(table.columns) == ["breakwater.crest_level", *SWEEP_COLUMNS]
     assert list(table["point"]) == ["vertical@crest_level=0.02", "vertical@crest_level=0.04"]
     assert list(table["compare_with"]) == ["porous@crest_level=0.02",
                                            "porous@crest_level=0.04"]
-    assert (table["n_repeats"] == 2).all()
+    assert (table["n_repeats"] == 1).all()
     # EurOtop's vertical wall: q falls as exp(-2.78 Rc/H) with the freeboard
     q = table["eurotop_q_m2_s"].to_numpy()
     assert q[1] / q[0] == pytest.approx(2.718281828 ** (-2.78 * 0.02 / 0.105), rel=1e-6)
-    # the volume is the mean over both repeats of each one's window volume
+    # the volume is the run's window volume
     row = table.iloc[1]
     vols = []
-    for k in range(2):
+    for k in range(1):
         run = wf / f"results/test/sweeps/crest/vertical@crest_level=0.04/r{k}"
         with open_dataset(run / "gauges.nc") as g:
             t, v = g.time.values, g.overtopping_volume.values
         t0, t1 = row["window_start_s"], row["window_end_s"]
         vols.append(np.interp(t1, t, v) - np.interp(t0, t, v))
-    assert row["overtopping_volume_m2"] == pytest.approx(sum(vols) / 2, abs=1e-12)
+    assert row["overtopping_volume_m2"] == pytest.approx(vols[0], abs=1e-12)
     png = (wf / "results/test/sweeps/crest.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
     assert (wf / "results/test/sweeps/crest.pdf").read_bytes()[:5] == b"%PDF-"
