@@ -36,6 +36,8 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from . import uncertainty
+
 SUMMARY_COLUMNS = (
     "variant", "overtopping_volume_m2", "volume_ci_low_m2", "volume_ci_high_m2",
     "increase_pct", "increase_ci_low_pct", "increase_ci_high_pct", "paper_increase_pct",
@@ -157,8 +159,6 @@ def analyse(gauges, period, baseline, start="first_overtopping", threshold=0.0):
     ``window_start_s``, ``window_end_s``, ``n_waves``, ``n_repeats``; ``waves`` a DataFrame
     of the per-wave volumes (variant, repeat, wave, t_start_s, t_end_s, volume_m2);
     ``window`` the `Window`."""
-    from . import uncertainty
-
     runs = list(gauges) if isinstance(gauges, (list, tuple)) else [gauges]
     if not runs:
         raise ValueError("no runs to analyse")
@@ -232,8 +232,6 @@ def summary_table(isph, baseline, references=None, eurotop=None):
     references = references or {}
     eurotop = eurotop or {}
     table = isph.copy()
-    from .uncertainty import inside
-
     for key in ("paper", "liu"):
         table[f"{key}_increase_pct"] = [
             0.0 if v == baseline else float(references.get(v, {}).get(key, math.nan))
@@ -242,7 +240,7 @@ def summary_table(isph, baseline, references=None, eurotop=None):
         # reference, no interval, or the baseline itself, whose increase is 0 by definition)
         table[f"{key}_inside_ci"] = pd.array(
             [None if r["variant"] == baseline else
-             inside(r[f"{key}_increase_pct"], r["increase_ci_low_pct"],
+             uncertainty.inside(r[f"{key}_increase_pct"], r["increase_ci_low_pct"],
                     r["increase_ci_high_pct"]) for _, r in table.iterrows()], dtype="boolean")
     kinds = {v: (eurotop.get(v) or (None, math.nan))[0] for v in table["variant"]}
     q = {v: float((eurotop.get(v) or (None, math.nan))[1]) for v in table["variant"]}

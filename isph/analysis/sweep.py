@@ -145,7 +145,7 @@ def plan(name, spec, raw_scenes):
     design = spec["design"]
     other = spec.get("compare_with") or design
     for role, d in (("design", design), ("compare_with", other)):
-        if d is not None and d not in raw_scenes:
+        if d not in raw_scenes:
             raise SweepError(f"sweeps.{name}.{role}: '{d}' is not one of the designs "
                              f"({', '.join(raw_scenes)})")
     for key in spec["parameters"]:

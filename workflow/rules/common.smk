@@ -3,6 +3,7 @@
 
 import copy
 import re
+from functools import cache
 from pathlib import Path
 
 import yaml
@@ -99,19 +100,35 @@ def repeats(preset):
     return int(config["presets"][preset].get("repeats", 1))
 
 
-def design_scene(variant, preset, extra=None, repeat=0):
-    """The validated scene (isph.scene.Scene) of a design with a preset applied, and then
-    the scene keys ``extra`` (a study case's); its name is the design's name, so that
-    outputs are labelled by design. Repeat k > 0 has ``seed: k`` (its lattice perturbed,
-    isph.particles.perturbed_lattice); repeat 0 is the scene as drawn."""
-    path = VARIANT_DIR / f"{variant}.yaml"
-    raw = yaml.safe_load(path.read_text())
-    isph_scene.from_dict(raw, source=str(path))  # the scene file alone must be valid
-    data = merge(merge(raw, preset_overrides(preset)), extra or {})
-    data["name"] = variant
+@cache
+def _variant_file(variant):
+    """A design's scene file as read (cached: callers get copies through `merge`)."""
+    return yaml.safe_load((VARIANT_DIR / f"{variant}.yaml").read_text())
+
+
+def design_data(variant, preset):
+    """A design's scene file as a dict with the preset's scene keys applied (a copy)."""
+    return merge(_variant_file(variant), preset_overrides(preset))
+
+
+def named_scene(data, name, repeat, variant):
+    """The validated scene of ``data`` named ``name`` (so that outputs are labelled by
+    design or sweep point); repeat k > 0 has ``seed: k`` (its lattice perturbed,
+    isph.particles.perturbed_lattice), repeat 0 is the scene as drawn."""
+    data["name"] = name
     if int(repeat) > 0:
         data["seed"] = int(repeat)
-    return isph_scene.from_dict(data, source=str(path))
+    return isph_scene.from_dict(data, source=str(VARIANT_DIR / f"{variant}.yaml"))
+
+
+def design_scene(variant, preset, extra=None, repeat=0):
+    """The validated scene (isph.scene.Scene) of a design with a preset applied, and then
+    the scene keys ``extra`` (a study case's), named for the design, with the repeat's
+    seed (`named_scene`)."""
+    path = VARIANT_DIR / f"{variant}.yaml"
+    isph_scene.from_dict(_variant_file(variant), source=str(path))  # the file alone
+    return named_scene(merge(design_data(variant, preset), extra or {}), variant, repeat,
+                       variant)
 
 
 def write_scene(variant, preset, out, log=None, extra=None, case=None, repeat=0):
@@ -156,7 +173,7 @@ def check_config(cfg):
             isph_scene.load(path)
         except isph_scene.SceneError as exc:
             config_error(f"designs[{i}]: {exc}")
-        if "seed" in yaml.safe_load(path.read_text()):
+        if "seed" in _variant_file(d["name"]):
             config_error(f"designs[{i}]: {path} sets seed; the workflow sets each repeat's "
                          "seed (repeat k has seed k, repeat 0 none)")
         try:
@@ -217,10 +234,10 @@ def figure_files(preset):
             for stem in FIGURE_STEMS.values() for ext in ("png", "pdf")]
 
 
-def run_dirs(preset, names=None):
-    """The run folders results/{preset}/{design}/r{k} of every design (or of ``names``) and
-    repeat, design by design."""
-    return [f"results/{preset}/{name}/r{k}" for name in (names or DESIGN_NAMES)
+def run_dirs(preset):
+    """The run folders results/{preset}/{design}/r{k} of every design and repeat, design
+    by design."""
+    return [f"results/{preset}/{name}/r{k}" for name in DESIGN_NAMES
             for k in range(repeats(preset))]
 
 

@@ -11,20 +11,11 @@ from isph.analysis import sweep as isph_sweep
 SWEEPS = config.get("sweeps") or {}
 
 
-def _raw_design(preset, design):
-    """A design's scene file as a dict with the preset's scene keys applied."""
-    path = VARIANT_DIR / f"{design}.yaml"
-    return merge(yaml.safe_load(path.read_text()), preset_overrides(preset))
-
-
 def sweep_scene(preset, point, repeat=0):
     """The validated scene of a sweep point (its design + preset + the point's values),
-    named for the point; repeat k > 0 with seed k."""
-    data = point.apply(_raw_design(preset, point.design))
-    data["name"] = point.name
-    if int(repeat) > 0:
-        data["seed"] = int(repeat)
-    return isph_scene.from_dict(data, source=str(VARIANT_DIR / f"{point.design}.yaml"))
+    named for the point, with the repeat's seed (`named_scene`)."""
+    data = point.apply(design_data(point.design, preset))
+    return named_scene(data, point.name, repeat, point.design)
 
 
 @cache
@@ -32,7 +23,7 @@ def sweep_plan(preset, name):
     """(points, comparisons) of sweep ``name`` (isph.analysis.sweep.plan), every point's
     scene checked; a bad entry stops the workflow naming the sweep and the parameter."""
     spec = SWEEPS[name]
-    raw = {d: _raw_design(preset, d) for d in DESIGN_NAMES}
+    raw = {d: design_data(d, preset) for d in DESIGN_NAMES}
     try:
         points, comparisons = isph_sweep.plan(name, spec, raw)
     except isph_sweep.SweepError as exc:
@@ -72,7 +63,8 @@ def sweep_run_dir(preset, name, point):
     """The folder (without r{k}) of a point's runs: the design's own run,
     results/{preset}/{design}, where the point's scene is the design's as it stands, else
     results/{preset}/sweeps/{name}/{point}."""
-    if point.apply(_raw_design(preset, point.design)) == _raw_design(preset, point.design):
+    base = design_data(point.design, preset)
+    if point.apply(base) == base:
         return f"results/{preset}/{point.design}"
     return f"results/{preset}/sweeps/{name}/{point.name}"
 
