@@ -34,6 +34,8 @@ dependencies:
   - compliance-checker=6.1.0
   - cf-units=3.3.1
   - pytest=9.2.0
+  - pytest-xdist=3.9.0
+  - execnet=2.1.2
   - hypothesis=6.173.2
   - pip:
       # a PyPI post-release (the wheel bundles netCDF-C and HDF5)
