@@ -3,8 +3,10 @@
 
 Prints particle-steps per second, the share of each stage and term of the step, and the
 wall time a whole 13-s run would take at this rate. Asserts nothing about time. Run:
-``python benchmarks/paper_case.py [--steps 200] [--dx 0.01] [--start 0] [--method M]``; ``--start``
-first simulates that many seconds untimed (e.g. 7 to time the wave at the structure).
+``python benchmarks/paper_case.py [--steps 200] [--dx 0.01] [--start 0] [--method M] [--state F]``;
+``--start`` first simulates that many seconds untimed (e.g. 7 to time the wave at the
+structure); ``--state F.npz`` saves the state reached there to F, or starts from F when it
+exists, so that several versions of the solver are timed from the same state.
 Set NUMBA_NUM_THREADS to choose the number of threads (the target is one), and
 OPENBLAS_NUM_THREADS=1 (as Snakemake does for a one-thread job): numpy's BLAS threads
 spinning on the solver's vector operations otherwise double its time on a busy machine.
@@ -16,6 +18,7 @@ import time
 from pathlib import Path
 
 import numba
+import numpy as np
 
 from isph import scene as scene_mod
 from isph.simulation import Simulation, resident_memory_mb
@@ -41,6 +44,8 @@ def main():
     ap.add_argument("--start", type=float, default=0.0, help="untimed seconds first")
     ap.add_argument("--method", choices=["two_level", "cg", "amg"], default=None,
                     help="PPE solver (default: the scene's)")
+    ap.add_argument("--state", type=Path, default=None,
+                    help="an .npz state to start from, written first if it does not exist")
     args = ap.parse_args()
     data = scene_mod.load(SCENE).data
     if args.dx:
@@ -49,9 +54,15 @@ def main():
         data.setdefault("pressure_solver", {})["method"] = args.method
     sc = scene_mod.from_dict(data)
     sim = Simulation(sc, progress=False)
-    advance(sim, 5)  # compile and settle
-    while sim.t < args.start:
-        advance(sim, 50)
+    if args.state is not None and args.state.exists():
+        with np.load(args.state) as saved:
+            sim.restore(dict(saved))
+    else:
+        while sim.t < args.start:
+            advance(sim, 50)
+        if args.state is not None:
+            np.savez(args.state, **sim.state())
+    advance(sim, 5)  # compile (from a saved state) and settle
     st = sim.stepper
     st.timers.clear()
     n_before, dt_before = sim.n_steps, sim.dt_sum

@@ -33,7 +33,7 @@ from numba import njit, prange
 
 from . import boundaries, free_surface, operators, pressure_poisson
 from .kernels import SUPPORT
-from .neighbours import find_neighbours
+from .neighbours import kernel_pairs
 from .particles import FLUID
 from .physics import collision, porous, shifting, turbulence, viscosity
 
@@ -126,19 +126,18 @@ class ProjectionStep:
     def refresh_density(self):
         """Summation density and the free-surface flags at the current positions."""
         P = self.particles
-        start, index = find_neighbours(P.x, P.z, np.ones(P.n, bool), self.radius)
-        P.rho[:] = operators.density(P.x, P.z, start, index, self.mass, self.h)
-        div_r = self._position_divergence(P.x, P.z, P.kind == FLUID, start, index)
+        pairs = kernel_pairs(P.x, P.z, np.ones(P.n, bool), self.radius, self.h)
+        P.rho[:] = operators.density(pairs, self.mass, self.h)
+        div_r = self._position_divergence(P.x, P.z, P.kind == FLUID, pairs)
         self.free = free_surface.detect(div_r, P.rho, self.rho0, self.div_threshold,
                                         self.rho_threshold)
 
-    def _position_divergence(self, x, z, fluid, start, index):
+    def _position_divergence(self, x, z, fluid, pairs):
         """∇·r of every particle, the wall particles in the air left out of the fluid's
         sums (`free_surface.dry_walls`)."""
-        dry = free_surface.dry_walls(~fluid, fluid, z, self.particles.nz, start, index,
-                                     0.5 * self.dx)
-        return operators.position_divergence(x, z, start, index, self.volume, self.h,
-                                             fluid, dry)
+        dry = free_surface.dry_walls(~fluid, fluid, z, self.particles.nz, pairs.start,
+                                     pairs.index, 0.5 * self.dx)
+        return operators.position_divergence(x, z, pairs, self.volume, fluid, dry)
 
     def _effective_density(self, rho, fluid):
         rho_eff = rho.copy()
@@ -156,10 +155,10 @@ class ProjectionStep:
 
         # --- neighbours and density at r_t, prediction (eq 6) ---
         t0 = time.perf_counter()
-        start, index = find_neighbours(P.x, P.z, everyone, self.radius)
+        pairs = kernel_pairs(P.x, P.z, everyone, self.radius, self.h)
         T.add("neighbours", time.perf_counter() - t0)
         t0 = time.perf_counter()
-        rho_t = operators.density(P.x, P.z, start, index, self.mass, self.h)
+        rho_t = operators.density(pairs, self.mass, self.h)
         us = P.u.copy()
         ws = P.w.copy()
         ws[fluid] += dt * self.g
@@ -169,16 +168,16 @@ class ProjectionStep:
         if self.viscous:
             t0 = time.perf_counter()
             nu = np.full(P.n, self.scene.nu)
-            ax, az = viscosity.viscous_acceleration(P.x, P.z, P.u, P.w, rho_eff_t, nu, start,
-                                                    index, self.mass, self.h, fluid)
+            ax, az = viscosity.viscous_acceleration(P.x, P.z, P.u, P.w, rho_eff_t, nu, pairs,
+                                                    self.mass, self.h, fluid)
             us += dt * ax
             ws += dt * az
             T.add("laminar_viscosity", time.perf_counter() - t0)
         if self.sps:
             t0 = time.perf_counter()
-            nu_t, ax, az = turbulence.sps_acceleration(P.x, P.z, P.u, P.w, rho_eff_t, start,
-                                                       index, self.mass, self.h, self.dx,
-                                                       self.smagorinsky, fluid)
+            nu_t, ax, az = turbulence.sps_acceleration(P.x, P.z, P.u, P.w, rho_eff_t, pairs,
+                                                       self.mass, self.dx, self.smagorinsky,
+                                                       fluid)
             P.nu_t[:] = nu_t
             us += dt * ax
             ws += dt * az
@@ -204,14 +203,15 @@ class ProjectionStep:
 
         # --- neighbours and density at r* ---
         t0 = time.perf_counter()
-        start, index = find_neighbours(xs, zs, everyone, self.radius + self.skin)
+        pairs = kernel_pairs(xs, zs, everyone, self.radius + self.skin, self.h)
+        start, index = pairs.start, pairs.index
         T.add("neighbours", time.perf_counter() - t0)
 
         # --- pressure Poisson equation (eq 9) ---
         t0 = time.perf_counter()
-        rho_star = operators.density(xs, zs, start, index, self.mass, self.h)
+        rho_star = operators.density(pairs, self.mass, self.h)
         rho_eff = self._effective_density(rho_star, fluid)
-        div_r = self._position_divergence(xs, zs, fluid, start, index)
+        div_r = self._position_divergence(xs, zs, fluid, pairs)
         free = free_surface.detect(div_r, rho_star, self.rho0, self.div_threshold,
                                    self.rho_threshold)
         at_surface = free_surface.walls_at_surface_level(~fluid, free & fluid, zs, start,
@@ -223,8 +223,7 @@ class ProjectionStep:
         # them too (u_wall + Δt g): the hydrostatic part of the wall condition
         # (∂P/∂n = ρ g·n) is carried by the wall pressures, not by a spurious source.
         ws_src = np.where(fluid, ws, ws + dt * self.g)
-        div_u = operators.divergence_difference(xs, zs, us, ws_src, rho_eff, start, index,
-                                                self.mass, self.h)
+        div_u = operators.divergence_difference(xs, zs, us, ws_src, rho_eff, pairs, self.mass)
         density_term = (self.rho0 - rho_t) / (self.rho0 * dt * dt)
         # the density error is the fluid's; where the free surface cuts the kernel
         # support the summation density is low without any expansion: no correction there
@@ -244,7 +243,7 @@ class ProjectionStep:
         # one that does): next to the surface they are air, not wall
         dry = ~fluid & ~unknown & ~extrap
         A, b, row = pressure_poisson.assemble(xs, zs, rho_eff, p_known, source, unknown,
-                                              start, index, self.mass, self.h, extrap,
+                                              pairs, self.mass, self.h, extrap,
                                               self.rho0, gax, gaz, near_surface,
                                               (0.0, self.g), dry, ~fluid)
         T.add("ppe_assembly", time.perf_counter() - t0)
@@ -266,13 +265,11 @@ class ProjectionStep:
         # the kernel-corrected gradient on all fluid (default), or eq 11 inside and the
         # corrected one on the free surface only (`pressure_solver.gradient: symmetric`)
         corrected = fluid if self.renormalised else fluid & free
-        gx, gz = operators.pressure_gradient(xs, zs, p_new, rho_eff, start, index,
-                                             self.mass, self.h, fluid & ~corrected, extrap,
-                                             self.rho0, gax, gaz)
-        operators.pressure_gradient_renormalised(xs, zs, p_new, rho_eff, start, index,
-                                                 self.mass, self.volume, self.h, corrected,
-                                                 extrap, self.rho0, gax, gaz, 0.1, dry,
-                                                 gx, gz)
+        gx, gz = operators.pressure_gradient(xs, zs, p_new, rho_eff, pairs, self.mass,
+                                             fluid & ~corrected, extrap, self.rho0, gax, gaz)
+        operators.pressure_gradient_renormalised(xs, zs, p_new, rho_eff, pairs, self.mass,
+                                                 self.volume, corrected, extrap, self.rho0,
+                                                 gax, gaz, 0.1, dry, gx, gz)
         u_new = np.where(fluid, us - dt * gx, P.u)
         w_new = np.where(fluid, ws - dt * gz, P.w)
         if self.collision_distance > 0.0:

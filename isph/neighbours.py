@@ -10,14 +10,27 @@ cells left to right, each cell's members by index), not sorted by index; sorting
 cost a third of the search.
 Only particles flagged ``active`` take part; inactive ones have no neighbours.
 
+`kernel_pairs` adds to the lists the kernel of every pair, W_ab and W'(r_ab)/r_ab,
+evaluated once: the sums of a step (density, ∇·r, ∇·u, the pressure Poisson matrix, the
+pressure gradient, viscosity, SPS) then read them instead of each taking a square root
+and the kernel again (a sum over the list took 3.9 ms computing them and 1.2 ms reading
+them, on the paper case's 16,466 particles and 276,000 pairs). The search keeps each
+candidate's squared distance beside it, so the kernel is evaluated as the lists are
+packed, without gathering the coordinates again.
+
 One pass over the candidates: the members of a particle's block of cells bound its
 list, so the pairs go into a buffer at those offsets and are then packed. The cells of a
 row of the block are consecutive in the cell numbering, so each row is one run of the
 binned particles, whose coordinates are gathered in bin order for contiguous reads.
 """
 
+import math
+from typing import NamedTuple
+
 import numpy as np
 from numba import njit, prange
+
+from .kernels import dw_dr, w
 
 REACH = 2  # cells of side radius / REACH; a particle's block is (2 REACH + 1)² cells
 
@@ -70,7 +83,8 @@ def _block(c, nx, nz):
 
 
 @njit(cache=True, parallel=True)
-def _pairs(x, z, cell, cell_start, order, nx, nz, radius):
+def _pairs(x, z, cell, cell_start, order, nx, nz, radius, h):
+    """The CSR lists, and with h > 0 the kernel of each pair (W, W'/r; see `Pairs`)."""
     n = x.shape[0]
     m = order.shape[0]
     xc = np.empty(m)
@@ -91,6 +105,7 @@ def _pairs(x, z, cell, cell_start, order, nx, nz, radius):
     for a in range(n):
         bound[a + 1] += bound[a]
     buf = np.empty(bound[n], np.int64)
+    d2buf = np.empty(bound[n])
     count = np.zeros(n + 1, np.int64)
     r2max = radius * radius
     for a in prange(n):
@@ -103,23 +118,34 @@ def _pairs(x, z, cell, cell_start, order, nx, nz, radius):
         k = bound[a]
         for jz in range(z0, z1):
             for s in range(cell_start[jz * nx + lo], cell_start[jz * nx + hi + 1]):
+                # without a branch: every candidate is written, and kept (k moves on)
+                # only if it is a neighbour; about half of the candidates are, so a
+                # branch on it was mispredicted half the time
                 ddx = xa - xc[s]
                 ddz = za - zc[s]
-                if ddx * ddx + ddz * ddz < r2max:
-                    b = order[s]
-                    if b != a:
-                        buf[k] = b
-                        k += 1
+                d2 = ddx * ddx + ddz * ddz
+                b = order[s]
+                buf[k] = b
+                d2buf[k] = d2
+                k += (d2 < r2max) & (b != a)
         count[a + 1] = k - bound[a]
     for a in range(n):
         count[a + 1] += count[a]
     index = np.empty(count[n], np.int64)
+    kernel = h > 0.0
+    wk = np.empty(count[n] if kernel else 0)
+    fk = np.empty(count[n] if kernel else 0)
     for a in prange(n):
         o = bound[a]
         s0 = count[a]
         for i in range(count[a + 1] - s0):
             index[s0 + i] = buf[o + i]
-    return count, index
+        if kernel:
+            for i in range(count[a + 1] - s0):
+                r = math.sqrt(d2buf[o + i])
+                wk[s0 + i] = w(r, h)
+                fk[s0 + i] = dw_dr(r, h) / r if r > 0.0 else 0.0
+    return count, index, wk, fk
 
 
 def find_neighbours(x, z, active, radius):
@@ -131,4 +157,26 @@ def find_neighbours(x, z, active, radius):
     z = np.ascontiguousarray(z, dtype=np.float64)
     active = np.ascontiguousarray(active, dtype=np.bool_)
     cell, cell_start, order, nx, nz = _bin(x, z, active, radius / REACH)
-    return _pairs(x, z, cell, cell_start, order, nx, nz, radius)
+    start, index, _, _ = _pairs(x, z, cell, cell_start, order, nx, nz, radius, 0.0)
+    return start, index
+
+
+class Pairs(NamedTuple):
+    """Neighbour lists with the kernel of each pair: the neighbours of particle a are
+    ``index[k]`` for k in ``start[a]:start[a + 1]``; ``w[k]`` = W(r_ab, h) (1/m²) and
+    ``f[k]`` = W'(r_ab, h)/r_ab (1/m⁴; 0 where r_ab = 0), so ∇_a W_ab = f[k] (r_a − r_b)."""
+
+    start: np.ndarray
+    index: np.ndarray
+    w: np.ndarray
+    f: np.ndarray
+
+
+def kernel_pairs(x, z, active, radius, h):
+    """`find_neighbours` within ``radius`` (m), with the kernel of smoothing length h (m)
+    of every pair: a `Pairs`."""
+    x = np.ascontiguousarray(x, dtype=np.float64)
+    z = np.ascontiguousarray(z, dtype=np.float64)
+    active = np.ascontiguousarray(active, dtype=np.bool_)
+    cell, cell_start, order, nx, nz = _bin(x, z, active, radius / REACH)
+    return Pairs(*_pairs(x, z, cell, cell_start, order, nx, nz, radius, float(h)))

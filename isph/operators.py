@@ -1,4 +1,6 @@
-"""SPH summations of SPEC §1 on CSR neighbour lists (numba, one slot per particle).
+"""SPH summations of SPEC §1 on neighbour lists with their kernel values
+(`isph.neighbours.Pairs`: ``pairs.w[k]`` = W_ab, ∇_a W_ab = ``pairs.f[k]`` r_ab; numba,
+one slot per particle).
 
 - `density`: eq 10, ρ_a = Σ_b m_b W_ab (the particle itself included).
 - `pressure_gradient`: eq 11, (∇P/ρ)_a = Σ_b m_b (P_a/ρ_a² + P_b/ρ_b²) ∇_a W_ab, m/s².
@@ -11,35 +13,33 @@
   smaller at the free surface.
 """
 
-import math
-
 import numpy as np
 from numba import njit, prange
 
-from .kernels import dw_dr, w
+from .kernels import w
 
 
 @njit(cache=True, parallel=True)
-def density(x, z, start, index, mass, h):
-    """Summation density (eq 10), kg/m³, for every particle with neighbours."""
-    n = x.shape[0]
+def density(pairs, mass, h):
+    """Summation density (eq 10), kg/m³, of every particle (h: the smoothing length, m,
+    for the particle's own W(0))."""
+    start, wk = pairs.start, pairs.w
+    n = start.shape[0] - 1
     rho = np.empty(n)
     w0 = w(0.0, h)
     for a in prange(n):
         s = w0
         for k in range(start[a], start[a + 1]):
-            b = index[k]
-            rx = x[a] - x[b]
-            rz = z[a] - z[b]
-            s += w(math.sqrt(rx * rx + rz * rz), h)
+            s += wk[k]
         rho[a] = mass * s
     return rho
 
 
 @njit(cache=True)
-def _eq11_at(a, x, z, p, rho, start, index, mass, h, extrap, rho0, ax, az):
+def _eq11_at(a, x, z, p, rho, pairs, mass, extrap, rho0, ax, az):
     """Eq 11 at one particle a, (∇P/ρ)_a in m/s², as a tuple (the sum of
     `pressure_gradient`, and the fallback of `pressure_gradient_renormalised`)."""
+    start, index, fk = pairs.start, pairs.index, pairs.f
     pa = p[a] / (rho[a] * rho[a])
     sx = 0.0
     sz = 0.0
@@ -47,20 +47,17 @@ def _eq11_at(a, x, z, p, rho, start, index, mass, h, extrap, rho0, ax, az):
         b = index[k]
         rx = x[a] - x[b]
         rz = z[a] - z[b]
-        r = math.sqrt(rx * rx + rz * rz)
-        if r <= 0.0:
-            continue
         pb = p[b]
         if extrap[b]:
             pb = max(0.0, p[a] + rho0 * (ax[b] * (x[b] - x[a]) + az[b] * (z[b] - z[a])))
-        f = mass * (pa + pb / (rho[b] * rho[b])) * dw_dr(r, h) / r
+        f = mass * (pa + pb / (rho[b] * rho[b])) * fk[k]
         sx += f * rx
         sz += f * rz
     return sx, sz
 
 
 @njit(cache=True, parallel=True)
-def pressure_gradient(x, z, p, rho, start, index, mass, h, targets, extrap, rho0, ax, az):
+def pressure_gradient(x, z, p, rho, pairs, mass, targets, extrap, rho0, ax, az):
     """Eq 11 at the particles flagged in ``targets``: returns (gx, gz) = ∇P/ρ, m/s².
 
     A neighbour b flagged in ``extrap`` (a wall back layer) takes the pressure
@@ -71,14 +68,14 @@ def pressure_gradient(x, z, p, rho, start, index, mass, h, targets, extrap, rho0
     gz = np.zeros(n)
     for a in prange(n):
         if targets[a]:
-            gx[a], gz[a] = _eq11_at(a, x, z, p, rho, start, index, mass, h, extrap, rho0,
-                                    ax, az)
+            gx[a], gz[a] = _eq11_at(a, x, z, p, rho, pairs, mass, extrap, rho0, ax, az)
     return gx, gz
 
 
 @njit(cache=True, parallel=True)
-def divergence(x, z, u, v, rho, start, index, mass, h):
+def divergence(x, z, u, v, rho, pairs, mass):
     """Eq 12, the symmetric SPH divergence of (u, v), 1/s."""
+    start, index, fk = pairs.start, pairs.index, pairs.f
     n = x.shape[0]
     out = np.zeros(n)
     for a in prange(n):
@@ -89,60 +86,59 @@ def divergence(x, z, u, v, rho, start, index, mass, h):
             b = index[k]
             rx = x[a] - x[b]
             rz = z[a] - z[b]
-            r = math.sqrt(rx * rx + rz * rz)
-            if r <= 0.0:
-                continue
-            f = mass * dw_dr(r, h) / r
+            f = mass * fk[k]
             s += f * ((ua + u[b] / (rho[b] * rho[b])) * rx + (va + v[b] / (rho[b] * rho[b])) * rz)
         out[a] = rho[a] * s
     return out
 
 
 @njit(cache=True, parallel=True)
-def divergence_difference(x, z, u, v, rho, start, index, mass, h):
+def divergence_difference(x, z, u, v, rho, pairs, mass):
     """−(1/ρ_a) Σ_b m_b (u_a − u_b)·∇_a W_ab, 1/s."""
+    start, index, fk = pairs.start, pairs.index, pairs.f
     n = x.shape[0]
     out = np.zeros(n)
     for a in prange(n):
+        xa = x[a]
+        za = z[a]
+        ua = u[a]
+        va = v[a]
         s = 0.0
         for k in range(start[a], start[a + 1]):
             b = index[k]
-            rx = x[a] - x[b]
-            rz = z[a] - z[b]
-            r = math.sqrt(rx * rx + rz * rz)
-            if r <= 0.0:
-                continue
-            f = mass * dw_dr(r, h) / r
-            s += f * ((u[a] - u[b]) * rx + (v[a] - v[b]) * rz)
-        out[a] = -s / rho[a]
+            s += fk[k] * ((ua - u[b]) * (xa - x[b]) + (va - v[b]) * (za - z[b]))
+        out[a] = -mass * s / rho[a]
     return out
 
 
 @njit(cache=True, parallel=True)
-def position_divergence(x, z, start, index, volume, h, fluid, dry):
+def position_divergence(x, z, pairs, volume, fluid, dry):
     """∇·r = −Σ_b V_b r_ab·∇_a W_ab with a constant particle volume V_b (m²). For a
     fluid particle (``fluid``) the wall particles flagged ``dry`` (in the air above the
     water beside them) are left out of the sum, as the air is."""
+    start, index, fk = pairs.start, pairs.index, pairs.f
     n = x.shape[0]
     out = np.zeros(n)
     for a in prange(n):
+        xa = x[a]
+        za = z[a]
+        skip_dry = fluid[a]
         s = 0.0
         for k in range(start[a], start[a + 1]):
             b = index[k]
-            if fluid[a] and dry[b]:
+            if skip_dry and dry[b]:
                 continue
-            rx = x[a] - x[b]
-            rz = z[a] - z[b]
-            r = math.sqrt(rx * rx + rz * rz)
-            s += r * dw_dr(r, h)
+            rx = xa - x[b]
+            rz = za - z[b]
+            s += (rx * rx + rz * rz) * fk[k]
         out[a] = -volume * s
     return out
 
 
 
 @njit(cache=True, parallel=True)
-def pressure_gradient_renormalised(x, z, p, rho, start, index, mass, volume, h, targets,
-                                   extrap, rho0, ax, az, min_det, ignore, gx, gz):
+def pressure_gradient_renormalised(x, z, p, rho, pairs, mass, volume, targets, extrap, rho0,
+                                   ax, az, min_det, ignore, gx, gz):
     """Kernel-gradient-corrected ∇P/ρ (m/s²), written into (gx, gz) at ``targets``:
 
         ∇P_a = B_a⁻¹ Σ_b V_b (P_b − P_a) ∇_a W_ab,   B_a = Σ_b V_b ∇_a W_ab ⊗ (r_b − r_a),
@@ -168,6 +164,7 @@ def pressure_gradient_renormalised(x, z, p, rho, start, index, mass, volume, h, 
     unchanged: everywhere in water whose pressure grows with depth, since below every
     fluid particle lies more fluid, a wall or the free surface's P = 0.
     """
+    start, index, fk = pairs.start, pairs.index, pairs.f
     n = x.shape[0]
     for a in prange(n):
         if not targets[a]:
@@ -187,10 +184,9 @@ def pressure_gradient_renormalised(x, z, p, rho, start, index, mass, volume, h, 
             b = index[k]
             rx = x[a] - x[b]
             rz = z[a] - z[b]
-            r = math.sqrt(rx * rx + rz * rz)
-            if r <= 0.0:
+            if rx == 0.0 and rz == 0.0:
                 continue
-            f = volume * dw_dr(r, h) / r
+            f = volume * fk[k]
             wx = f * rx
             wz = f * rz
             if extrap[b]:
@@ -218,8 +214,7 @@ def pressure_gradient_renormalised(x, z, p, rho, start, index, mass, volume, h, 
         sz += pz - p_ref * cz
         det = b11 * b22 - b12 * b21
         if det < min_det:
-            gx[a], gz[a] = _eq11_at(a, x, z, p, rho, start, index, mass, h, extrap, rho0,
-                                    ax, az)
+            gx[a], gz[a] = _eq11_at(a, x, z, p, rho, pairs, mass, extrap, rho0, ax, az)
         else:
             gx[a] = (b22 * sx - b12 * sz) / det / rho0
             gz[a] = (-b21 * sx + b11 * sz) / det / rho0

@@ -28,7 +28,6 @@ pressure and still pulls density errors back (Asai et al. 2012). The integrator 
 condition is carried by the wall pressures and not by a spurious source at the wall.
 """
 
-import math
 import time
 
 import numpy as np
@@ -37,21 +36,20 @@ import scipy.sparse.linalg as spla
 from numba import njit, prange
 
 from . import coarse_grid
-from .kernels import dw_dr
 
 
 @njit(cache=True, inline="always")
-def _k(rx, rz, rho_a, rho_b, mass, h, eta2):
-    r = math.sqrt(rx * rx + rz * rz)
-    if r <= 0.0:
-        return 0.0
+def _k(rx, rz, rho_a, rho_b, mass, f, eta2):
+    """k_ab from r_ab = (rx, rz) and f = W'(r_ab)/r_ab (`isph.neighbours.Pairs`)."""
+    r2 = rx * rx + rz * rz
     s = rho_a + rho_b
-    return -mass * 8.0 / (s * s) * r * dw_dr(r, h) / (r * r + eta2)
+    return -mass * 8.0 / (s * s) * r2 * f / (r2 + eta2)
 
 
 @njit(cache=True, parallel=True)
-def laplacian(x, z, p, rho, start, index, mass, h):
+def laplacian(x, z, p, rho, pairs, mass, h):
     """Eq 14 applied to a pressure field p: returns L_a, (Pa/m²)/(kg/m³)."""
+    start, index, fk = pairs.start, pairs.index, pairs.f
     n = x.shape[0]
     out = np.zeros(n)
     eta2 = 0.01 * h * h
@@ -59,7 +57,7 @@ def laplacian(x, z, p, rho, start, index, mass, h):
         s = 0.0
         for k in range(start[a], start[a + 1]):
             b = index[k]
-            s -= _k(x[a] - x[b], z[a] - z[b], rho[a], rho[b], mass, h, eta2) * (p[a] - p[b])
+            s -= _k(x[a] - x[b], z[a] - z[b], rho[a], rho[b], mass, fk[k], eta2) * (p[a] - p[b])
         out[a] = s
     return out
 
@@ -80,8 +78,8 @@ def _count(row, start, index):
 
 
 @njit(cache=True, parallel=True)
-def _fill(x, z, rho, p_known, source, row, start, index, mass, h, offset, indices, data, rhs,
-          extrap, rho0, ax, az, air, gx_air, gz_air, dry, consistent):
+def _fill(x, z, rho, p_known, source, row, start, index, fk, mass, h, offset, indices, data,
+          rhs, extrap, rho0, ax, az, air, gx_air, gz_air, dry, consistent):
     n = x.shape[0]
     eta2 = 0.01 * h * h
     for a in prange(n):
@@ -99,7 +97,7 @@ def _fill(x, z, rho, p_known, source, row, start, index, mass, h, offset, indice
             b = index[k]
             if air[a] and dry[b]:
                 continue
-            kab = _k(x[a] - x[b], z[a] - z[b], rho[a], rho[b], mass, h, eta2)
+            kab = _k(x[a] - x[b], z[a] - z[b], rho[a], rho[b], mass, fk[k], eta2)
             mx += kab * (x[a] - x[b])
             mz += kab * (z[a] - z[b])
             rb = row[b]
@@ -146,7 +144,7 @@ def row_numbers(unknown):
     return row
 
 
-def assemble(x, z, rho, p_known, source, unknown, start, index, mass, h, extrap=None,
+def assemble(x, z, rho, p_known, source, unknown, pairs, mass, h, extrap=None,
              rho0=1000.0, ax=None, az=None, air=None, g_air=(0.0, 0.0), dry=None,
              consistent=None):
     """The PPE as a CSR matrix A (SPD) and right-hand side b: A P = b on the unknowns.
@@ -177,6 +175,7 @@ def assemble(x, z, rho, p_known, source, unknown, start, index, mass, h, extrap=
     extrapolated as air: at P = 0 they would stand above the hydrostatic line and push
     the fluid at a wall's waterline off the wall. Returns (A, b, row).
     """
+    start, index = pairs.start, pairs.index
     row = row_numbers(unknown)
     nnz = _count(row, start, index)
     offset = np.zeros(nnz.shape[0] + 1, np.int64)
@@ -196,8 +195,8 @@ def assemble(x, z, rho, p_known, source, unknown, start, index, mass, h, extrap=
         dry = np.zeros(n, np.bool_)
     if consistent is None:
         consistent = np.zeros(n, np.bool_)
-    _fill(x, z, rho, p_known, source, row, start, index, mass, h, offset, indices, data, rhs,
-          extrap, rho0, ax, az, air, float(g_air[0]), float(g_air[1]), dry, consistent)
+    _fill(x, z, rho, p_known, source, row, start, index, pairs.f, mass, h, offset, indices,
+          data, rhs, extrap, rho0, ax, az, air, float(g_air[0]), float(g_air[1]), dry, consistent)
     indptr = np.concatenate(([0], offset[1:][unknown]))
     A = sp.csr_matrix((data, indices, indptr), shape=(m, m))
     A.has_sorted_indices = False  # each row: the diagonal, then the neighbour-list order

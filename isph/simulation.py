@@ -24,7 +24,7 @@ import time
 
 import numpy as np
 
-from . import boundaries, diagnostics
+from . import allocator, boundaries, diagnostics
 from .integrator import ProjectionStep
 from .overtopping import OvertoppingCounter
 from .paddle import Paddle
@@ -97,6 +97,7 @@ class Simulation:
     """One scene's run. Holds the particles, the projection step and the clock."""
 
     def __init__(self, scene, progress=True):
+        allocator.keep_freed_memory()  # the step's temporary arrays reuse freed memory
         self.scene = scene
         self.particles = from_scene(scene)
         self.stepper = ProjectionStep(scene, self.particles)

@@ -4,7 +4,7 @@ kernel support of the fluid beside them."""
 import numpy as np
 
 from isph import free_surface, operators
-from isph.neighbours import find_neighbours
+from isph.neighbours import kernel_pairs
 
 DX = 0.02
 H = 1.2 * DX
@@ -21,12 +21,13 @@ def waterline(drop=0.0):
     z = np.concatenate([wz.ravel(), fz.ravel()])
     fluid = np.concatenate([np.zeros(wx.size, bool), np.ones(fx.size, bool)])
     nz = np.zeros(x.size)
-    start, index = find_neighbours(x, z, np.ones(x.size, bool), 2 * H)
-    return x, z, fluid, nz, start, index
+    pairs = kernel_pairs(x, z, np.ones(x.size, bool), 2 * H, H)
+    return x, z, fluid, nz, pairs
 
 
 def test_walls_above_the_water_beside_them_are_dry():
-    x, z, fluid, nz, start, index = waterline()
+    x, z, fluid, nz, pairs = waterline()
+    start, index = pairs.start, pairs.index
     dry = free_surface.dry_walls(~fluid, fluid, z, nz, start, index, 0.5 * DX)
     front = ~fluid & np.isclose(x, -0.01)
     # level with the top fluid row (0.27) and below: wet; above: dry
@@ -45,10 +46,10 @@ def test_the_fluid_at_the_waterline_is_on_the_free_surface():
     the corner particle read ∇·r = 1.52, interior, and got a pressure from the PPE at the
     surface, which shot it up the wall."""
     drop = 0.4 * DX
-    x, z, fluid, nz, start, index = waterline(drop)
-    dry = free_surface.dry_walls(~fluid, fluid, z, nz, start, index, 0.5 * DX)
-    counted = operators.position_divergence(x, z, start, index, DX * DX, H, fluid, dry)
-    everyone = operators.position_divergence(x, z, start, index, DX * DX, H, fluid,
+    x, z, fluid, nz, pairs = waterline(drop)
+    dry = free_surface.dry_walls(~fluid, fluid, z, nz, pairs.start, pairs.index, 0.5 * DX)
+    counted = operators.position_divergence(x, z, pairs, DX * DX, fluid, dry)
+    everyone = operators.position_divergence(x, z, pairs, DX * DX, fluid,
                                              np.zeros(x.size, bool))
     corner = int(np.flatnonzero(fluid & np.isclose(x, 0.01) & np.isclose(z, 0.27 - drop))[0])
     below = int(np.flatnonzero(fluid & np.isclose(x, 0.01) & np.isclose(z, 0.15 - drop))[0])

@@ -3,7 +3,7 @@ import numpy as np
 from isph import geometry, scene
 from isph.particles import FLUID, WALL, from_scene, lattice_mass
 from isph import operators
-from isph.neighbours import find_neighbours
+from isph.neighbours import kernel_pairs
 
 
 def test_point_in_polygon():
@@ -37,8 +37,8 @@ def test_full_support_at_walls_gives_reference_density(tank_scene):
     has the summation density of the interior (ρ0 within 1e-9)."""
     sc = scene.from_dict(tank_scene(dx=0.02))
     P = from_scene(sc)
-    start, index = find_neighbours(P.x, P.z, np.ones(P.n, bool), 2 * sc.h)
-    rho = operators.density(P.x, P.z, start, index, P.mass, sc.h)
+    rho = operators.density(kernel_pairs(P.x, P.z, np.ones(P.n, bool), 2 * sc.h, sc.h),
+                            P.mass, sc.h)
     near_wall = (P.kind == FLUID) & (P.z < 0.1)
     np.testing.assert_allclose(rho[near_wall], 1000.0, rtol=1e-9)
     assert abs(lattice_mass(1000.0, 0.02, sc.h) - 1000 * 0.02**2) < 3e-4 * 1000 * 0.02**2

@@ -3,7 +3,7 @@ import pytest
 
 from isph import scene as scene_mod
 from isph.integrator import ProjectionStep
-from isph.neighbours import find_neighbours
+from isph.neighbours import kernel_pairs
 from isph.particles import FLUID, from_scene
 from isph.pressure_poisson import assemble, laplacian, solve
 
@@ -19,32 +19,31 @@ def lattice(n=10, jitter=0.0, seed=0):
         rng = np.random.default_rng(seed)
         x += rng.uniform(-jitter, jitter, x.size) * DX
         z += rng.uniform(-jitter, jitter, x.size) * DX
-    start, index = find_neighbours(x, z, np.ones(x.size, bool), 2 * H)
-    return x, z, start, index
+    return x, z, kernel_pairs(x, z, np.ones(x.size, bool), 2 * H, H)
 
 
 def test_laplacian_of_a_quadratic_on_a_lattice():
     """Eq 14 of P = x² + z² (∇²P = 4) at an interior lattice particle: within 3 %.
     (With h = 1.2 dx and η² = 0.01 h² the lattice value is 0.981 of the exact one.)"""
-    x, z, start, index = lattice()
+    x, z, pairs = lattice()
     rho = np.full(x.size, 1000.0)
-    L = laplacian(x, z, x**2 + z**2, rho, start, index, 1000.0 * DX * DX, H)
+    L = laplacian(x, z, x**2 + z**2, rho, pairs, 1000.0 * DX * DX, H)
     centre = np.argmin(x**2 + z**2)
     assert L[centre] * 1000.0 == pytest.approx(4.0, rel=0.03)
     # and a linear field has no Laplacian (exact up to round-off)
-    L1 = laplacian(x, z, 3 * x - 2 * z, rho, start, index, 1000.0 * DX * DX, H)
+    L1 = laplacian(x, z, 3 * x - 2 * z, rho, pairs, 1000.0 * DX * DX, H)
     assert abs(L1[centre]) < 1e-9
 
 
 def test_matrix_is_symmetric_and_diagonally_dominant():
-    x, z, start, index = lattice(jitter=0.2)
+    x, z, pairs = lattice(jitter=0.2)
     n = x.size
     rng = np.random.default_rng(2)
     rho = rng.uniform(990, 1010, n)
     r = np.hypot(x, z)
     unknown = r < 0.07  # an inner disc; the ring around it has known pressure
     p_known = np.where(unknown, 0.0, 100.0)
-    A, b, row = assemble(x, z, rho, p_known, np.zeros(n), unknown, start, index, 0.1, H)
+    A, b, row = assemble(x, z, rho, p_known, np.zeros(n), unknown, pairs, 0.1, H)
     for i in range(A.shape[0]):  # each row: its diagonal first, every column once
         cols = A.indices[A.indptr[i]:A.indptr[i + 1]]
         assert cols[0] == i and np.unique(cols).size == cols.size
@@ -84,13 +83,13 @@ def test_every_solver_reaches_the_tolerance_and_the_same_pressure(method):
     that residual allows."""
     import scipy.sparse.linalg as spla
 
-    x, z, start, index = lattice(n=14, jitter=0.2, seed=3)
+    x, z, pairs = lattice(n=14, jitter=0.2, seed=3)
     n = x.size
     rng = np.random.default_rng(4)
     unknown = np.hypot(x, z) < 0.11
     p_known = np.where(unknown, 0.0, 50.0)
     A, b, row = assemble(x, z, np.full(n, 1000.0), p_known, rng.normal(0, 1e3, n),
-                         unknown, start, index, 0.1, H)
+                         unknown, pairs, 0.1, H)
     exact = spla.spsolve(A.tocsc(), b)
     x0 = exact + rng.normal(0, 1.0, exact.size)  # a warm start off by about 1 Pa
     P, stats = solve(A, b, x0, 1e-8, 1000, method, (x[unknown], z[unknown]), 3 * DX)
@@ -104,19 +103,19 @@ def test_every_solver_reaches_the_tolerance_and_the_same_pressure(method):
 def test_a_particle_with_only_dry_walls_around_it_is_in_the_air():
     """A near-surface row whose every neighbour is a dry wall particle (counted as air)
     has nothing left on its diagonal: it becomes P = 0, not a singular row."""
-    x, z, start, index = lattice(n=3)
+    x, z, pairs = lattice(n=3)
     n = x.size
     centre = np.argmin(x**2 + z**2)
     unknown = np.zeros(n, bool)
     unknown[centre] = True
     others = ~unknown
     source = np.full(n, 5.0e3)
-    A, b, _ = assemble(x, z, np.full(n, 1000.0), np.zeros(n), source, unknown, start,
-                       index, 0.1, H, air=unknown.copy(), g_air=(0.0, -9.81), dry=others)
+    A, b, _ = assemble(x, z, np.full(n, 1000.0), np.zeros(n), source, unknown, pairs,
+                       0.1, H, air=unknown.copy(), g_air=(0.0, -9.81), dry=others)
     assert A.shape == (1, 1) and A[0, 0] == 1.0 and b[0] == 0.0
     # the same row with walls that are not dry keeps its Laplacian diagonal
-    A2, b2, _ = assemble(x, z, np.full(n, 1000.0), np.zeros(n), source, unknown, start,
-                         index, 0.1, H, air=unknown.copy(), g_air=(0.0, -9.81))
+    A2, b2, _ = assemble(x, z, np.full(n, 1000.0), np.zeros(n), source, unknown, pairs,
+                         0.1, H, air=unknown.copy(), g_air=(0.0, -9.81))
     assert A2[0, 0] > 0.0 and b2[0] == pytest.approx(-5.0e3)
 
 
@@ -129,15 +128,15 @@ def test_the_coarse_grid_cuts_the_iterations_in_a_long_flume():
     X, Z = np.meshgrid(np.arange(nx) * DX, -np.arange(nz) * DX)
     x, z = X.ravel(), Z.ravel()
     n = x.size
-    start, index = find_neighbours(x, z, np.ones(n, bool), 2 * H)
+    pairs = kernel_pairs(x, z, np.ones(n, bool), 2 * H, H)
     top = z > -0.5 * DX
     unknown = ~top
     # the hydrostatic source of a lattice at rest: the Laplacian of ρ g |z| is zero, and
     # the walls around the box are left out, so the rows at its sides and bottom only
     # see fewer neighbours; the known top row carries the level
     p_known = np.zeros(n)
-    A, b, row = assemble(x, z, np.full(n, 1000.0), p_known, np.zeros(n), unknown, start,
-                         index, 1000.0 * DX * DX, H)
+    A, b, row = assemble(x, z, np.full(n, 1000.0), p_known, np.zeros(n), unknown, pairs,
+                         1000.0 * DX * DX, H)
     b = b + A @ (1000.0 * 9.81 * -z[unknown])  # a right-hand side whose solution is ρ g |z|
     x0 = np.zeros(A.shape[0])
     P1, s1 = solve(A, b, x0, 1e-8, 5000, "cg")
@@ -155,21 +154,21 @@ def test_hydrostatic_pressure_solves_every_row_of_a_disordered_set_exactly():
     those next to the surface) the solution is that hydrostatic field to round-off. Without the right-hand side's hydrostatic term, the disorder
     alone makes a source of order ρ0 g times the support's first moment (here the
     pressure then misses the hydrostatic one by up to 36 Pa, 3.7 mm of head)."""
-    x, z, start, index = lattice(jitter=0.3, seed=4)
+    x, z, pairs = lattice(jitter=0.3, seed=4)
     n = x.size
     rho0, g = 1000.0, -9.81
     hydro = rho0 * abs(g) * (0.2 - z)
     unknown = np.hypot(x, z) < 0.07
     p_known = np.where(unknown, 0.0, hydro)
     everywhere = np.ones(n, bool)
-    A, b, row = assemble(x, z, np.full(n, rho0), p_known, np.zeros(n), unknown, start,
-                         index, rho0 * DX * DX, H, rho0=rho0, g_air=(0.0, g),
+    A, b, row = assemble(x, z, np.full(n, rho0), p_known, np.zeros(n), unknown, pairs,
+                         rho0 * DX * DX, H, rho0=rho0, g_air=(0.0, g),
                          consistent=everywhere)
     np.testing.assert_allclose(A @ hydro[unknown], b, rtol=1e-12, atol=1e-9 * abs(b).max())
     P, stats = solve(A, b, np.zeros(A.shape[0]), tolerance=1e-12)
     np.testing.assert_allclose(P, hydro[unknown], rtol=1e-9)
     # the same rows without the consistency term miss it
-    A0, b0, _ = assemble(x, z, np.full(n, rho0), p_known, np.zeros(n), unknown, start,
-                         index, rho0 * DX * DX, H, rho0=rho0, g_air=(0.0, g))
+    A0, b0, _ = assemble(x, z, np.full(n, rho0), p_known, np.zeros(n), unknown, pairs,
+                         rho0 * DX * DX, H, rho0=rho0, g_air=(0.0, g))
     P0, _ = solve(A0, b0, np.zeros(A0.shape[0]), tolerance=1e-12)
     assert np.abs(P0 - hydro[unknown]).max() > 1.0

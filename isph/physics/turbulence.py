@@ -15,14 +15,14 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ..kernels import dw_dr
 
 C_I = 0.0066
 
 
 @njit(cache=True, parallel=True)
-def strain_rate(x, z, u, w, rho, start, index, mass, h, targets):
+def strain_rate(x, z, u, w, rho, pairs, mass, targets):
     """S_xx, S_xz, S_zz (1/s) at the targets (zero elsewhere)."""
+    start, index, fk = pairs.start, pairs.index, pairs.f
     n = x.shape[0]
     sxx = np.zeros(n)
     sxz = np.zeros(n)
@@ -38,10 +38,7 @@ def strain_rate(x, z, u, w, rho, start, index, mass, h, targets):
             b = index[k]
             rx = x[a] - x[b]
             rz = z[a] - z[b]
-            r = math.sqrt(rx * rx + rz * rz)
-            if r <= 0.0:
-                continue
-            f = mass / rho[b] * dw_dr(r, h) / r
+            f = mass / rho[b] * fk[k]
             du = u[b] - u[a]
             dw = w[b] - w[a]
             dudx += f * du * rx
@@ -76,8 +73,9 @@ def sps_stress(sxx, sxz, szz, dx, cs, targets):
 
 
 @njit(cache=True, parallel=True)
-def stress_divergence(x, z, txx, txz, tzz, rho, start, index, mass, h, targets):
+def stress_divergence(x, z, txx, txz, tzz, rho, pairs, mass, targets):
     """Eq 13, (1/ρ)∇·τ (m/s²) at the targets, from τ/ρ per particle."""
+    start, index, fk = pairs.start, pairs.index, pairs.f
     n = x.shape[0]
     ax = np.zeros(n)
     az = np.zeros(n)
@@ -90,10 +88,7 @@ def stress_divergence(x, z, txx, txz, tzz, rho, start, index, mass, h, targets):
             b = index[k]
             rx = x[a] - x[b]
             rz = z[a] - z[b]
-            r = math.sqrt(rx * rx + rz * rz)
-            if r <= 0.0:
-                continue
-            f = mass * dw_dr(r, h) / r
+            f = mass * fk[k]
             # τ_a/ρ_a² + τ_b/ρ_b² with τ/ρ stored: (τ/ρ)_a/ρ_a + (τ/ρ)_b/ρ_b
             cxx = txx[a] / rho[a] + txx[b] / rho[b]
             cxz = txz[a] / rho[a] + txz[b] / rho[b]
@@ -105,9 +100,10 @@ def stress_divergence(x, z, txx, txz, tzz, rho, start, index, mass, h, targets):
     return ax, az
 
 
-def sps_acceleration(x, z, u, w, rho, start, index, mass, h, dx, cs, fluid):
-    """ν_T (m²/s) and (1/ρ)∇·τ (m/s²) of the fluid particles."""
-    sxx, sxz, szz = strain_rate(x, z, u, w, rho, start, index, mass, h, fluid)
+def sps_acceleration(x, z, u, w, rho, pairs, mass, dx, cs, fluid):
+    """ν_T (m²/s) and (1/ρ)∇·τ (m/s²) of the fluid particles (``pairs``: the
+    `isph.neighbours.Pairs` at (x, z))."""
+    sxx, sxz, szz = strain_rate(x, z, u, w, rho, pairs, mass, fluid)
     nu_t, txx, txz, tzz = sps_stress(sxx, sxz, szz, dx, cs, fluid)
-    ax, az = stress_divergence(x, z, txx, txz, tzz, rho, start, index, mass, h, fluid)
+    ax, az = stress_divergence(x, z, txx, txz, tzz, rho, pairs, mass, fluid)
     return nu_t, ax, az

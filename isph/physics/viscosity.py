@@ -7,16 +7,14 @@ through the stress of eq 13, `turbulence`, not here).
 Wall and paddle particles carry their own velocity (no slip). Returns m/s².
 """
 
-import math
-
 import numpy as np
 from numba import njit, prange
 
-from ..kernels import dw_dr
 
 
 @njit(cache=True, parallel=True)
-def viscous_acceleration(x, z, u, v, rho, nu, start, index, mass, h, targets):
+def viscous_acceleration(x, z, u, v, rho, nu, pairs, mass, h, targets):
+    start, index, fk = pairs.start, pairs.index, pairs.f
     n = x.shape[0]
     ax = np.zeros(n)
     az = np.zeros(n)
@@ -30,11 +28,9 @@ def viscous_acceleration(x, z, u, v, rho, nu, start, index, mass, h, targets):
             b = index[k]
             rx = x[a] - x[b]
             rz = z[a] - z[b]
-            r = math.sqrt(rx * rx + rz * rz)
-            if r <= 0.0:
-                continue
+            r2 = rx * rx + rz * rz
             f = (mass * 2.0 * (nu[a] + nu[b]) / (rho[a] + rho[b])
-                 * r * dw_dr(r, h) / (r * r + eta2))
+                 * r2 * fk[k] / (r2 + eta2))
             sx += f * (u[a] - u[b])
             sz += f * (v[a] - v[b])
         ax[a] = sx
