@@ -36,7 +36,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
-from . import uncertainty
+from . import markdown, uncertainty
 
 SUMMARY_COLUMNS = (
     "variant", "overtopping_volume_m2", "volume_ci_low_m2", "volume_ci_high_m2",
@@ -324,8 +324,7 @@ def to_markdown(table, window, baseline, title="Overtopping"):
     """The summary table as Markdown, with the window, the intervals and the caveats under
     it."""
     head = [h for _, h, _ in MARKDOWN_COLUMNS]
-    lines = [f"## {title}", "", "| " + " | ".join(head) + " |",
-             "|" + "|".join("---" if i == 0 else "---:" for i in range(len(head))) + "|"]
+    rows = []
     for _, row in table.iterrows():
         cells = [_cell(row, c, kind) for c, _, kind in MARKDOWN_COLUMNS]
         if row["variant"] == baseline:  # its increases are 0 by definition
@@ -333,7 +332,8 @@ def to_markdown(table, window, baseline, title="Overtopping"):
                 if c in ("increase_pct", "paper_increase_pct", "liu_increase_pct",
                          "eurotop_increase_pct"):
                     cells[i] = "baseline" if c == "increase_pct" else "–"
-        lines.append("| " + " | ".join(cells) + " |")
+        rows.append(cells)
+    lines = [f"## {title}", ""] + markdown.table(head, rows, right=range(1, len(head)))
     n_rep = int(table["n_repeats"].iloc[0]) if "n_repeats" in table else 1
     note = _inside_note(table, baseline)
     lines += [

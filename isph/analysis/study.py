@@ -43,7 +43,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 import pandas as pd
 
-from . import convergence, overtopping, uncertainty
+from . import convergence, markdown, overtopping, uncertainty
 
 SERIES = ("resolution", "time_step", "tolerance")
 
@@ -415,35 +415,37 @@ def _ci(row, unit):
 def to_markdown(table, conv, window, baseline, title="Speed and accuracy"):
     """The study as Markdown: the cases (cost, volume, increase, errors), the convergence
     of each quantity, the window and how to read them."""
-    lines = [f"## {title}", "",
-             "| case | series | design | dx (m) | Δt factor | PPE tol. | CPU time (s) | "
-             "wall time (s) | max RSS (MB) | steps | particles | volume (m³/m) | volume error | increase | "
-             "increase error |",
-             "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    cases = []
     for _, r in table.iterrows():
         inc = "baseline" if r["design"] == baseline else _f(r["increase_pct"], "+.1f", "%")
         front = " *" if r["on_volume_front"] else ""
-        lines.append(
-            f"| {r['case']} | {r['series']} | {r['design']} | {r['dx_m']:g} | "
-            f"{r['time_step_factor']:g} | {_exponent(r['tolerance'])} | "
-            f"{_f(r['cpu_time_s'], '.1f')}{front} | {_f(r['wall_time_s'], '.1f')} | "
-            f"{_f(r['max_rss_mb'], '.0f')} | "
-            f"{r['n_steps']} | {r['particles']} | {_f(r['overtopping_volume_m2'], '.4g')} | "
-            f"{_f(r['volume_error_pct'], '+.1f', '%')} | {inc} | "
-            f"{_f(r['increase_error_pp'], '+.1f', 'pp')} |")
-    lines += ["", "| quantity | design | dx fine/medium/coarse (m) | values | convergence | "
-              "order p | extrapolated | GCI fine | uncertainty (±) | 95 % interval, finest "
-              "(its waves) | note |",
-              "|---|---|---|---|---|---:|---:|---:|---:|---:|---|"]
+        cases.append([
+            r["case"], r["series"], r["design"], f"{r['dx_m']:g}",
+            f"{r['time_step_factor']:g}", _exponent(r["tolerance"]),
+            f"{_f(r['cpu_time_s'], '.1f')}{front}", _f(r["wall_time_s"], ".1f"),
+            _f(r["max_rss_mb"], ".0f"), f"{r['n_steps']}", f"{r['particles']}",
+            _f(r["overtopping_volume_m2"], ".4g"), _f(r["volume_error_pct"], "+.1f", "%"),
+            inc, _f(r["increase_error_pp"], "+.1f", "pp")])
+    quantities = []
     for _, r in conv.iterrows():
         unit = QUANTITY_UNITS.get(r["quantity"], "")
         values = ", ".join(_f(r[k], ".4g") for k in ("phi_fine", "phi_medium", "phi_coarse"))
-        lines.append(
-            f"| {r['quantity']} | {r['design']} | {r['dx_fine_m']:g} / {r['dx_medium_m']:g} / "
-            f"{r['dx_coarse_m']:g} | {values} | {r['convergence']} | "
-            f"{_f(r['order'], '.2f')} | "
-            f"{_f(r['extrapolated'], '.4g')} | {_f(r['gci_fine_pct'], '.1f', '%')} | "
-            f"{_f(r['uncertainty'], '.3g', unit)} | {_ci(r, unit)} | {r['note']} |")
+        quantities.append([
+            r["quantity"], r["design"],
+            f"{r['dx_fine_m']:g} / {r['dx_medium_m']:g} / {r['dx_coarse_m']:g}", values,
+            r["convergence"], _f(r["order"], ".2f"), _f(r["extrapolated"], ".4g"),
+            _f(r["gci_fine_pct"], ".1f", "%"), _f(r["uncertainty"], ".3g", unit),
+            _ci(r, unit), r["note"]])
+    lines = ([f"## {title}", ""]
+             + markdown.table(["case", "series", "design", "dx (m)", "Δt factor", "PPE tol.",
+                               "CPU time (s)", "wall time (s)", "max RSS (MB)", "steps",
+                               "particles", "volume (m³/m)", "volume error", "increase",
+                               "increase error"], cases, right=range(3, 15))
+             + [""]
+             + markdown.table(["quantity", "design", "dx fine/medium/coarse (m)", "values",
+                               "convergence", "order p", "extrapolated", "GCI fine",
+                               "uncertainty (±)", "95 % interval, finest (its waves)",
+                               "note"], quantities, right=range(5, 10)))
     lines += [
         "",
         f"Analysis window: {window.start:.2f}–{window.end:.2f} s ({window.rule}; "
