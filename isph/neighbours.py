@@ -153,12 +153,17 @@ def find_neighbours(x, z, active, radius):
 
     Returns ``(start, index)``: int64 CSR arrays, ``start`` of length N + 1.
     """
+    start, index, _, _ = _search(x, z, active, radius, 0.0)
+    return start, index
+
+
+def _search(x, z, active, radius, h):
+    """`_pairs` on contiguous float64 coordinates binned in cells of radius / REACH."""
     x = np.ascontiguousarray(x, dtype=np.float64)
     z = np.ascontiguousarray(z, dtype=np.float64)
     active = np.ascontiguousarray(active, dtype=np.bool_)
     cell, cell_start, order, nx, nz = _bin(x, z, active, radius / REACH)
-    start, index, _, _ = _pairs(x, z, cell, cell_start, order, nx, nz, radius, 0.0)
-    return start, index
+    return _pairs(x, z, cell, cell_start, order, nx, nz, radius, float(h))
 
 
 class Pairs(NamedTuple):
@@ -175,8 +180,4 @@ class Pairs(NamedTuple):
 def kernel_pairs(x, z, active, radius, h):
     """`find_neighbours` within ``radius`` (m), with the kernel of smoothing length h (m)
     of every pair: a `Pairs`."""
-    x = np.ascontiguousarray(x, dtype=np.float64)
-    z = np.ascontiguousarray(z, dtype=np.float64)
-    active = np.ascontiguousarray(active, dtype=np.bool_)
-    cell, cell_start, order, nx, nz = _bin(x, z, active, radius / REACH)
-    return Pairs(*_pairs(x, z, cell, cell_start, order, nx, nz, radius, float(h)))
+    return Pairs(*_search(x, z, active, radius, h))

@@ -57,7 +57,8 @@ def laplacian(x, z, p, rho, pairs, mass, h):
         s = 0.0
         for k in range(start[a], start[a + 1]):
             b = index[k]
-            s -= _k(x[a] - x[b], z[a] - z[b], rho[a], rho[b], mass, fk[k], eta2) * (p[a] - p[b])
+            kab = _k(x[a] - x[b], z[a] - z[b], rho[a], rho[b], mass, fk[k], eta2)
+            s -= kab * (p[a] - p[b])
         out[a] = s
     return out
 
@@ -196,7 +197,8 @@ def assemble(x, z, rho, p_known, source, unknown, pairs, mass, h, extrap=None,
     if consistent is None:
         consistent = np.zeros(n, np.bool_)
     _fill(x, z, rho, p_known, source, row, start, index, pairs.f, mass, h, offset, indices,
-          data, rhs, extrap, rho0, ax, az, air, float(g_air[0]), float(g_air[1]), dry, consistent)
+          data, rhs, extrap, rho0, ax, az, air, float(g_air[0]), float(g_air[1]), dry,
+          consistent)
     indptr = np.concatenate(([0], offset[1:][unknown]))
     A = sp.csr_matrix((data, indices, indptr), shape=(m, m))
     A.has_sorted_indices = False  # each row: the diagonal, then the neighbour-list order

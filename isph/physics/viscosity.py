@@ -11,7 +11,6 @@ import numpy as np
 from numba import njit, prange
 
 
-
 @njit(cache=True, parallel=True)
 def viscous_acceleration(x, z, u, v, rho, nu, pairs, mass, h, targets):
     start, index, fk = pairs.start, pairs.index, pairs.f
