@@ -21,7 +21,8 @@ import numba
 import numpy as np
 
 from isph import scene as scene_mod
-from isph.simulation import Simulation, resident_memory_mb
+from isph.progress import resident_memory_mb
+from isph.simulation import Simulation
 from stages import print_stage_shares
 
 SCENE = Path(__file__).parents[1] / "config" / "variants" / "porous.yaml"

@@ -84,24 +84,23 @@ class ProjectionStep:
         self.volume = self.mass / self.rho0
         self.radius = SUPPORT * self.h
         self.skin = 0.05 * self.dx
-        ppe = scene.section("pressure_solver")
-        self.alpha = float(ppe["density_weight"])
-        self.tolerance = float(ppe["tolerance"])
-        self.max_iterations = int(ppe["max_iterations"])
-        self.method = ppe["method"]
-        self.renormalised = ppe["gradient"] == "renormalised"
-        fs = scene.section("free_surface")
-        self.div_threshold = float(fs["divergence_threshold"])
-        self.rho_threshold = float(fs["density_threshold"])
-        self.collision_distance = float(fs["collision_distance"]) * self.dx
-        sh = scene.section("shifting")
-        self.shifting = bool(sh["enabled"])
-        self.shift_coefficient = float(sh["coefficient"])
-        self.shift_max = float(sh["max_fraction"]) * self.dx
+        ppe = scene.pressure_solver
+        self.alpha = ppe.density_weight
+        self.tolerance = ppe.tolerance
+        self.max_iterations = ppe.max_iterations
+        self.method = ppe.method
+        self.renormalised = ppe.gradient == "renormalised"
+        fs = scene.free_surface
+        self.div_threshold = fs.divergence_threshold
+        self.rho_threshold = fs.density_threshold
+        self.collision_distance = fs.collision_distance * self.dx
+        sh = scene.shifting
+        self.shifting = sh.enabled
+        self.shift_coefficient = sh.coefficient
+        self.shift_max = sh.max_fraction * self.dx
         self.viscous = scene.nu > 0.0
-        phys = scene.section("physics")
-        self.sps = phys.get("turbulence", "none") == "sps"
-        self.smagorinsky = float(phys.get("smagorinsky", 0.1))
+        self.sps = scene.physics.turbulence == "sps"
+        self.smagorinsky = scene.physics.smagorinsky
         self.porous_zones = porous.zone_rates(scene.section("porous") or [], scene.nu)
         self.terms = ["pressure_projection"]
         if self.g != 0.0:
@@ -122,6 +121,33 @@ class ProjectionStep:
         self.a_max = 0.0
         self.wall_hits = 0  # corrections made by the no-penetration guard
         self.refresh_density()
+
+    def particles_removed(self, keep):
+        """The particles were filtered by the mask ``keep`` (`Particles.keep`): the
+        free-surface flags follow."""
+        self.free = self.free[keep]
+
+    def particles_added(self, n):
+        """``n`` fluid particles were appended (`Particles.add_fluid`): not free surface
+        until the next step's detection."""
+        self.free = np.concatenate([self.free, np.zeros(n, bool)])
+
+    def state(self):
+        """What the step carries from one step to the next, for a checkpoint: the largest
+        acceleration (m/s², for the next Δt), the free-surface flags, the guard's count
+        and the stage timers."""
+        return {"a_max": self.a_max, "free": self.free, "wall_hits": self.wall_hits,
+                "timer_names": np.array(list(self.timers), dtype=str),
+                "timer_values": np.array(list(self.timers.values()), dtype=float)}
+
+    def restore(self, st):
+        """Continue from a `state` dict."""
+        self.a_max = float(st["a_max"])
+        self.free = np.array(st["free"], dtype=bool)
+        self.wall_hits = int(st["wall_hits"])
+        self.timers.clear()
+        for name, value in zip(st["timer_names"], st["timer_values"]):
+            self.timers[str(name)] = float(value)
 
     def refresh_density(self):
         """Summation density and the free-surface flags at the current positions."""

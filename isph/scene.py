@@ -8,6 +8,7 @@ or, for an unknown key, the closest valid one.
 import copy
 import difflib
 from dataclasses import dataclass
+from functools import cached_property
 from importlib import resources
 from pathlib import Path
 
@@ -15,6 +16,7 @@ import jsonschema
 import numpy as np
 import yaml
 
+from . import sections
 from .geometry import points_in_polygon
 
 
@@ -254,11 +256,13 @@ class Scene:
 
     @property
     def rho0(self):
-        return float(self.data["fluid"]["rho0"])
+        """Reference density ρ0, kg/m³."""
+        return self.fluid.rho0
 
     @property
     def nu(self):
-        return float(self.data["fluid"]["nu"])
+        """Kinematic viscosity ν, m²/s."""
+        return self.fluid.nu
 
     @property
     def gravity(self):
@@ -275,6 +279,52 @@ class Scene:
     @property
     def solids(self):
         return [[tuple(p) for p in s["polygon"]] for s in self.data["solids"]]
+
+    # --- the typed sections (`isph.sections`), built once ---
+    @cached_property
+    def fluid(self):
+        return sections.build(sections.Fluid, self.data["fluid"])
+
+    @cached_property
+    def time_step(self):
+        return sections.build(sections.TimeStep, self.data["time_step"])
+
+    @cached_property
+    def pressure_solver(self):
+        return sections.build(sections.PressureSolver, self.data["pressure_solver"])
+
+    @cached_property
+    def free_surface(self):
+        return sections.build(sections.FreeSurface, self.data["free_surface"])
+
+    @cached_property
+    def shifting(self):
+        return sections.build(sections.Shifting, self.data["shifting"])
+
+    @cached_property
+    def physics(self):
+        return sections.build(sections.Physics, self.data["physics"])
+
+    @cached_property
+    def paddle(self):
+        """The `sections.PaddleSection`, or None for a scene without a paddle."""
+        pad = self.data.get("paddle")
+        return sections.build(sections.PaddleSection, pad) if pad else None
+
+    @cached_property
+    def overtopping(self):
+        """The `sections.OvertoppingSection`, or None for a scene without the line."""
+        ot = self.data.get("overtopping")
+        return (sections.build(sections.OvertoppingSection, ot, return_mode="return")
+                if ot else None)
+
+    @cached_property
+    def gauges(self):
+        return tuple(sections.build(sections.Gauge, g) for g in self.data.get("gauges", []))
+
+    @cached_property
+    def probes(self):
+        return tuple(sections.build(sections.Probe, p) for p in self.data.get("probes", []))
 
     def section(self, key):
         """A copy of one section of the scene (dict or list), defaults filled."""

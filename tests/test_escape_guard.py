@@ -32,10 +32,10 @@ def move_one(sim, x, z):
 
 def test_a_particle_deep_inside_a_solid_stops_the_run_naming_it(tank_scene):
     sim = sim_with(tank_scene)
-    sim._check_state()  # the initial state passes
+    sim.guards.after_step(sim)  # the initial state passes
     pid = move_one(sim, 0.37, 0.04)  # 0.03 m = 1.5 dx from the block's nearest face
     with pytest.raises(InstabilityError) as exc:
-        sim._check_state()
+        sim.guards.after_step(sim)
     msg = str(exc.value)
     assert "\n" not in msg
     assert msg.startswith("step 0, t=0.0000 s: ")
@@ -47,7 +47,7 @@ def test_the_tanks_own_wall_is_watched_too(tank_scene):
     sim = sim_with(tank_scene)
     move_one(sim, 0.25, -0.03)  # in the middle of the 3-dx bed
     with pytest.raises(InstabilityError, match=r"is 0\.030 m inside solids\[0\]"):
-        sim._check_state()
+        sim.guards.after_step(sim)
 
 
 @pytest.mark.parametrize("x, z", [(0.35, 0.082),   # 0.9 dx below the block's top face
@@ -57,19 +57,19 @@ def test_near_wall_jitter_and_porous_zones_do_not_trip_it(tank_scene, x, z):
     zone = [[0.0, 0.0], [0.2, 0.0], [0.2, 0.15], [0.0, 0.15]]
     sim = sim_with(tank_scene, porous=[{"polygon": zone, "drag_coefficient": 100.0}])
     move_one(sim, x, z)
-    sim._check_state()
+    sim.guards.after_step(sim)
 
 
 def test_a_particle_inside_the_paddle_stops_the_run(tank_scene):
     sim = sim_with(tank_scene, paddle={"x": 0.1, "height": 0.01, "period": 1.0,
                                        "depth": 0.2})
-    face = sim.particles.x[sim._paddle].max() + 0.5 * DX
+    face = sim.particles.x[sim.guards.paddle].max() + 0.5 * DX
     pid = move_one(sim, face - 1.5 * DX, 0.1)
     with pytest.raises(InstabilityError, match=rf"id {pid} .* inside the paddle"):
-        sim._check_state()
+        sim.guards.after_step(sim)
     # the column moves with the paddle: the same place, the paddle pulled back 2 dx
-    sim.particles.x[sim._paddle] -= 2 * DX
-    sim._check_state()
+    sim.particles.x[sim.guards.paddle] -= 2 * DX
+    sim.guards.after_step(sim)
 
 
 def test_a_thin_body_is_never_reported():

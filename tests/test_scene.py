@@ -1,4 +1,8 @@
+import dataclasses
+from pathlib import Path
+
 import pytest
+import yaml
 
 from isph import scene
 
@@ -127,3 +131,32 @@ def test_a_paddle_travelling_out_of_the_flume_is_refused(tank_scene, change, mes
         scene.from_dict(d)
     assert str(err.value).startswith(message)
     assert "\n" not in str(err.value)
+
+
+def test_the_typed_sections_carry_the_schemas_defaults(tank_scene):
+    """Each section's dataclass holds what the schema's defaults fill in, typed; a
+    section the scene lacks is None; the key `return` is the field `return_mode`."""
+    from isph import sections
+
+    schema = yaml.safe_load((Path(scene.__file__).parent / "schemas"
+                             / "scene.schema.yaml").read_text())["properties"]
+    sc = scene.from_dict(tank_scene())
+    for attr, cls in (("fluid", sections.Fluid), ("time_step", sections.TimeStep),
+                      ("pressure_solver", sections.PressureSolver),
+                      ("free_surface", sections.FreeSurface),
+                      ("shifting", sections.Shifting), ("physics", sections.Physics)):
+        section = getattr(sc, attr)
+        assert isinstance(section, cls), attr
+        for key, sub in schema[attr]["properties"].items():
+            assert getattr(section, key) == sub["default"], (attr, key)
+            assert type(getattr(section, key)) is type(sub["default"]), (attr, key)
+    assert sc.rho0 == 1000.0 and sc.nu == 1e-6
+    assert sc.paddle is None and sc.overtopping is None and sc.gauges == ()
+    d = tank_scene(overtopping={"x": 0.5, "z_min": 0.2},
+                   gauges=[{"name": "g1", "x": 0.3}], probes=[{"name": "p", "x": 0.2, "z": 0.1}])
+    sc = scene.from_dict(d)
+    assert sc.overtopping == sections.OvertoppingSection(x=0.5, z_min=0.2, return_mode="none")
+    assert sc.gauges == (sections.Gauge(name="g1", x=0.3, group=None),)
+    assert sc.probes[0].z == 0.1
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        sc.fluid.rho0 = 1025.0

@@ -83,5 +83,5 @@ def test_a_mutated_scene_runs_a_step_or_is_refused_in_one_line(data):
         assert msg and "\n" not in msg and "Traceback" not in msg
         return
     sim = Simulation(sc, progress=False)
-    sim.stepper.step(min(sim.next_dt(), 1e-3), sim._move_paddle(1e-3))
+    sim.stepper.step(min(sim.next_dt(), 1e-3), sim.wavemaker.before_step(sim, 1e-3) if sim.wavemaker else None)
     assert np.all(np.isfinite(sim.particles.x))

@@ -314,7 +314,7 @@ def test_paddle_at_the_largest_stroke_runs_stably():
     P = sim.particles
     assert P.n_fluid == n0 and not sim.left_domain
     # the fluid followed the paddle: none was left behind its face, none got through
-    face = P.x[sim._paddle].max() + 0.5 * DX
+    face = P.x[sim.guards.paddle].max() + 0.5 * DX
     assert P.x[P.kind == FLUID].min() > face - 0.5 * DX
     print(f"largest stroke: largest speed {snaps['umax'].max():.3f} m/s, highest water "
           f"{snaps['zmax'].max():.4f} m, surface at the gauge {rec.eta(0).min():.4f}.."

@@ -1,0 +1,130 @@
+"""Typed sections of a scene: frozen dataclasses built once by `isph.scene` from the
+validated scene (its defaults filled from the schema, `isph/schemas/scene.schema.yaml`,
+the one place each default lives) and read alike by the solver, the analysis and the
+figures. Lengths in m, times in s, densities in kg/m³, kinematic viscosities in m²/s.
+"""
+
+from dataclasses import dataclass, fields
+from typing import Optional
+
+
+def build(cls, data, **renamed):
+    """A ``cls`` from the dict ``data`` (a section with its defaults filled): each field
+    from the key of its name, or from the key ``renamed[field]``; a field's type converts
+    the value (None stays None where the field is optional)."""
+    values = {}
+    for f in fields(cls):
+        v = data.get(renamed.get(f.name, f.name))
+        kind = f.type
+        if v is not None and kind in (float, int, bool, str):
+            v = kind(v)
+        elif v is not None and kind == Optional[float]:
+            v = float(v)
+        values[f.name] = v
+    return cls(**values)
+
+
+@dataclass(frozen=True)
+class Fluid:
+    """``rho0``: the reference density ρ0 (kg/m³); ``nu``: the kinematic viscosity ν
+    (m²/s)."""
+
+    rho0: float
+    nu: float
+
+
+@dataclass(frozen=True)
+class TimeStep:
+    """The adaptive step (`isph.timestep`): CFL and force factors, the cap ``dt_max`` and
+    the floor ``dt_min`` (s) below which a run stops."""
+
+    cfl: float
+    force_factor: float
+    dt_max: float
+    dt_min: float
+
+
+@dataclass(frozen=True)
+class PressureSolver:
+    """The pressure Poisson solve (`isph.pressure_poisson`): ``method``, the relative
+    ``tolerance``, ``max_iterations``, the weight of the density-invariant source
+    ``density_weight`` and the pressure ``gradient`` (``renormalised`` or ``paper``)."""
+
+    method: str
+    tolerance: float
+    max_iterations: int
+    density_weight: float
+    gradient: str
+
+
+@dataclass(frozen=True)
+class FreeSurface:
+    """Free-surface detection (`isph.free_surface`): the ∇·r and ρ/ρ0 thresholds, and
+    the surface-collision distance in units of dx (0: off)."""
+
+    divergence_threshold: float
+    density_threshold: float
+    collision_distance: float
+
+
+@dataclass(frozen=True)
+class Shifting:
+    """Particle shifting (`isph.physics.shifting`): on or off, its coefficient and the
+    largest shift per step as a fraction of dx."""
+
+    enabled: bool
+    coefficient: float
+    max_fraction: float
+
+
+@dataclass(frozen=True)
+class Physics:
+    """Optional terms: ``turbulence`` (``none`` or ``sps``) and the Smagorinsky constant."""
+
+    turbulence: str
+    smagorinsky: float
+
+
+@dataclass(frozen=True)
+class PaddleSection:
+    """The piston wavemaker (`isph.paddle`): its rest position ``x`` (m), the target wave
+    height (m), period (s) and depth at the paddle (m), an explicit ``stroke`` (m) or
+    None, the ramp-up in periods, whether it absorbs, and its order (1 or 2)."""
+
+    x: float
+    height: float
+    period: float
+    depth: float
+    stroke: Optional[float]
+    ramp_periods: float
+    absorbing: bool
+    order: int
+
+
+@dataclass(frozen=True)
+class OvertoppingSection:
+    """The overtopping line x = ``x`` above ``z_min`` (m) and what becomes of landed water
+    (``return_mode``: ``none`` or ``recirculate``; the scene key ``return``)."""
+
+    x: float
+    z_min: float
+    return_mode: str
+
+
+@dataclass(frozen=True)
+class Gauge:
+    """A surface-elevation gauge at ``x`` (m); ``group``: e.g. ``toe`` for the gauges of
+    the reflection analysis, or None."""
+
+    name: str
+    x: float
+    group: Optional[str]
+
+
+@dataclass(frozen=True)
+class Probe:
+    """A pressure probe at (``x``, ``z``) (m)."""
+
+    name: str
+    x: float
+    z: float
