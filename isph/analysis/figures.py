@@ -10,6 +10,10 @@ is a `matplotlib.figure.Figure` drawn with the Agg canvas, so nothing needs a di
   increases over the baseline (ISPH with its 95 % interval, paper, Liu et al.), the
   per-wave volumes with the range of the repeats, and the increases' intervals as bands.
 - `plot_gauges`, `plot_probes`: the gauge (η) and pressure-probe records.
+- `pareto_figure`: the speed–accuracy study's errors against their cost, with the Pareto
+  fronts (`isph.analysis.study`).
+- `sweep_figure`: a parametric sweep's volumes against its first parameter, beside the
+  compared design's and EurOtop's (`isph.analysis.sweep`).
 
 Instants (`pick_instants`): within one wave (`choose_wave`: the wave period of the
 analysis window with the largest overtopping volume summed over the designs), (b) is the
@@ -495,4 +499,106 @@ def plot_incident_wave(gauges, scenes, reports):
     ax.set_title("Incident wave before the reflection returns, against Fenton's wave",
                  loc="left", fontsize=10)
     ax.legend(fontsize=7, loc="lower left")
+    return fig
+
+
+# --- the study and the sweeps -----------------------------------------------------------
+
+def pareto_figure(table, baseline, title="Speed and accuracy"):
+    """The speed–accuracy study's figure (``table`` from `isph.analysis.study.speed_accuracy`):
+    (a) |volume error| (%) of each case and design against the CPU time of its run (s),
+    (b) |increase error| (pp) of each case against the CPU time of all its designs (s);
+    the Pareto fronts drawn as steps, the cases labelled."""
+    from .study import COST, case_costs, pareto_front
+
+    designs = list(dict.fromkeys(table["design"]))
+    colours = design_colours(designs)
+    markers = {"resolution": "o", "time_step": "s", "tolerance": "^"}
+    fig = Figure(figsize=(11, 4.6), layout="constrained")
+    ax_v, ax_i = fig.subplots(1, 2)
+
+    def draw(ax, t, e, names, series, colour, label):
+        t, e = np.asarray(t, float), np.abs(np.asarray(e, float))
+        ok = np.isfinite(t) & np.isfinite(e)
+        for s, m in markers.items():
+            sel = ok & (np.asarray(series) == s)
+            ax.scatter(t[sel], e[sel], marker=m, color=colour, s=36, zorder=3)
+        for ti, ei, n in zip(t[ok], e[ok], np.asarray(names)[ok]):
+            ax.annotate(n, (ti, ei), textcoords="offset points", xytext=(4, 4), fontsize=7)
+        front = pareto_front(t, e)
+        if front.any():
+            order = np.argsort(t[front])
+            ax.step(t[front][order], e[front][order], where="post", color=colour, lw=1.2,
+                    label=f"{label}: Pareto front")
+        return int(ok.sum())
+
+    n_v = 0
+    for d in designs:
+        g = table[table["design"] == d]
+        n_v += draw(ax_v, g[COST], g["volume_error_pct"], g["case"], g["series"],
+                    colours[d], d)
+    per_case = case_costs(table, baseline)
+    n_i = draw(ax_i, per_case[COST], per_case["increase_error_pp"], per_case["case"],
+               per_case["series"], "0.2", "increase")
+    for s, m in markers.items():
+        ax_v.scatter([], [], marker=m, color="0.5", label=s.replace("_", " "))
+    for ax, n, ylabel, head in (
+            (ax_v, n_v, "|volume error| (%)", "(a) overtopping volume, per design"),
+            (ax_i, n_i, "|increase error| (percentage points)",
+             f"(b) increase over {baseline}, per case")):
+        ax.set_xlabel("CPU time of the run (s)")
+        ax.set_ylabel(ylabel)
+        ax.set_title(head, fontsize=10)
+        ax.grid(True, alpha=0.3)
+        if n:
+            ax.set_xscale("log")
+            ax.legend(fontsize=7)
+        else:
+            ax.text(0.5, 0.5, "no finite error: no reference value\n(no overtopping, or "
+                    "see convergence.csv)", ha="center", va="center", transform=ax.transAxes)
+    ax_i.set_xlabel("CPU time of all designs of the case (s)")
+    fig.suptitle(f"{title}: error against the converged value vs. cost", fontsize=11)
+    return fig
+
+
+def sweep_figure(table, keys, eurotop_curve=None, title="Sweep"):
+    """A parametric sweep's figure (``table`` from `isph.analysis.sweep.sweep_table`, its
+    parameter ``keys`` in config order): the overtopping volume (m³/m) of every point
+    against the first parameter, with its 95 % interval; one line per combination of the
+    other parameters; the compared design's volume dashed; EurOtop's estimate (its q times
+    the window length) as a thin line over ``eurotop_curve`` = (x values, volumes m³/m)
+    where given, else at the points."""
+    from .sweep import LENGTH_KEYS, value_label
+
+    fig = Figure(figsize=(7.0, 4.5), layout="constrained")
+    ax = fig.subplots()
+    x_key = keys[0]
+    others = keys[1:]
+    groups = table.groupby(others) if others else [((), table)]
+    for i, (label, g) in enumerate(groups):
+        g = g.sort_values(x_key)
+        colour = f"C{i % 10}"
+        x = g[x_key].to_numpy(float)
+        v = g["overtopping_volume_m2"].to_numpy(float)
+        lo = v - g["volume_ci_low_m2"].to_numpy(float)
+        hi = g["volume_ci_high_m2"].to_numpy(float) - v
+        err = np.vstack([np.nan_to_num(lo), np.nan_to_num(hi)])
+        tag = ", ".join(f"{k}={value_label(val)}" for k, val in
+                        zip(others, label if isinstance(label, tuple) else (label,)))
+        ax.errorbar(x, v, yerr=err, color=colour, marker="o", capsize=3,
+                    label=f"{g['design'].iloc[0]} (ISPH){', ' + tag if tag else ''}")
+        compared = g["compare_with"].str.split("@").str[0].iloc[0]
+        ax.plot(x, g["compare_volume_m2"].to_numpy(float), color=colour, ls="--",
+                marker="s", ms=4, label=f"{compared} (compared, ISPH)")
+        window = (g["window_end_s"] - g["window_start_s"]).to_numpy(float)
+        if eurotop_curve is None or others:
+            ax.plot(x, g["eurotop_q_m2_s"].to_numpy(float) * window, color=colour, lw=0.8,
+                    ls=":", label="EurOtop (q × window)")
+    if eurotop_curve is not None and not others:
+        ax.plot(*eurotop_curve, color="k", lw=0.8, ls=":", label="EurOtop (q × window)")
+    ax.set_xlabel(f"{x_key} (m)" if x_key.split(".")[-1] in LENGTH_KEYS else x_key)
+    ax.set_ylabel("overtopping volume over the window (m³/m)")
+    ax.set_ylim(bottom=0.0)
+    ax.set_title(title, loc="left", fontsize=10)
+    ax.legend(fontsize=8)
     return fig

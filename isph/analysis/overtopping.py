@@ -5,8 +5,8 @@ Input: the gauge records of several designs as one dataset with a ``variant`` di
 ``overtopping_volume(variant, time)`` is the cumulative volume per metre of crest, m²
 (m³ per m), that has crossed the overtopping line landward.
 
-The analysis window is one interval of time, the same for every design so that the
-comparison is fair:
+The analysis window (`records_window`) is one interval of time, the same for every design
+so that the comparison is fair:
 
 - start: half a wave period before the first overtopping among all designs, t_s =
   min_designs(t_first) − T/2 (not before the start of the record), where t_first is the
@@ -31,6 +31,7 @@ by bootstrap over the (repeat, wave) units (`isph.analysis.uncertainty`).
 """
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -78,7 +79,8 @@ def first_time_above(t, volume, threshold=0.0):
 
 
 def analysis_window(first_times, period, record_start, record_end, start="first_overtopping"):
-    """The `Window` shared by all designs (module docstring).
+    """The `Window` shared by all designs (module docstring), the rule alone:
+    `records_window` gives it from the records themselves.
 
     ``first_times``: each design's first overtopping time (s, NaN if none); ``period``: T,
     s; ``record_start``/``record_end``: the time span (s) that all records cover;
@@ -104,6 +106,39 @@ def analysis_window(first_times, period, record_start, record_end, start="first_
     n = int(math.floor((record_end - t_s) / period + 1e-9))
     t_e = t_s + n * period if n >= 1 else record_end
     return Window(start=float(t_s), end=float(t_e), n_waves=n, period=float(period), rule=rule)
+
+
+def records_window(records, period, start="first_overtopping", threshold=0.0):
+    """The one `Window` of several records (module docstring): every design of a
+    comparison, every repeat, every case of a study.
+
+    ``records``: ``{label: (t, V)}`` or an iterable of ``(t, V)`` pairs (labelled by their
+    position), t the times (s) and V the cumulative overtopping volume (m²) of one record,
+    NaN samples dropped; ``period``: the wave period T, s; ``start``:
+    ``"first_overtopping"`` or a fixed start time in s; ``threshold``: the volume (m²) a
+    record must exceed to have overtopped.
+
+    The first overtopping time of each record (`first_time_above`) and the span that all
+    records cover (from the latest first sample to the earliest last sample) go to
+    `analysis_window`: half a period before the earliest first overtopping, whole periods
+    to the end of the shortest record. Raises ValueError when there is no record, or
+    naming the record with fewer than two samples (a label that is a string is its name
+    as it stands, e.g. ``"design 'porous' (repeat 0)"``; any other reads ``record
+    <label>``)."""
+    labelled = records.items() if isinstance(records, Mapping) else enumerate(records)
+    valid = []
+    for label, (t, volume) in labelled:
+        t, volume = _valid(t, volume)
+        if len(t) < 2:
+            name = label if isinstance(label, str) else f"record {label}"
+            raise ValueError(f"{name} has fewer than two overtopping samples")
+        valid.append((t, volume))
+    if not valid:
+        raise ValueError("no records to take the analysis window over")
+    first = [first_time_above(t, volume, threshold) for t, volume in valid]
+    record_start = max(t[0] for t, _ in valid)
+    record_end = min(t[-1] for t, _ in valid)
+    return analysis_window(first, period, record_start, record_end, start)
 
 
 def volume_at(t, volume, when):
@@ -168,20 +203,14 @@ def analyse(gauges, period, baseline, start="first_overtopping", threshold=0.0):
         if list(records) != names:
             raise ValueError(f"repeat {k} has the designs {', '.join(records)}, repeat 0 "
                              f"{', '.join(names)}")
-        for name, (t, _) in records.items():
-            if len(t) < 2:
-                raise ValueError(f"design '{name}' (repeat {k}) has fewer than two "
-                                 "overtopping samples")
     if baseline not in names:
         raise ValueError(f"baseline '{baseline}' is not among the designs "
                          f"({', '.join(names)})")
-    every = [rec for records in by_run for rec in records.values()]
-    record_start = max(t[0] for t, _ in every)
-    record_end = min(t[-1] for t, _ in every)
+    window = records_window({f"design '{name}' (repeat {k})": records[name]
+                             for name in names for k, records in enumerate(by_run)},
+                            period, start, threshold)
     first = {name: [first_time_above(*records[name], threshold) for records in by_run]
              for name in names}
-    window = analysis_window([f for fs in first.values() for f in fs], period,
-                             record_start, record_end, start)
     edges = window.wave_edges()
     volumes = {name: np.array([window_volume(*records[name], window) for records in by_run])
                for name in names}

@@ -1,6 +1,7 @@
 """Speed–accuracy study: the same designs over a resolution series, time-step factors and
 pressure-solver tolerances, what each run costs and how far its answer is from the
-converged one (plain numpy/pandas/xarray/matplotlib, no Snakemake).
+converged one (plain numpy/pandas/xarray, no Snakemake; its figure is
+`isph.analysis.figures.pareto_figure`).
 
 Cases (`plan`). Every case is the selected preset's scene of each design with a few keys
 replaced:
@@ -16,7 +17,7 @@ replaced:
   resolution case.
 
 Window. The overtopping volume of every case and design is taken over one window, the same
-for all of them (`isph.analysis.overtopping.analysis_window` over all runs together): from
+for all of them (`isph.analysis.overtopping.records_window` over all runs together): from
 half a wave period before the first overtopping among all cases and designs, over the whole
 wave periods that fit in every record. The same waves are counted in every case, so the
 cases differ only by what the numerics do to them.
@@ -213,21 +214,7 @@ def read_volume(gauges_path):
         return ds["time"].values.astype(float), ds["overtopping_volume"].values.astype(float)
 
 
-# --- the window and the volumes ---------------------------------------------------------
-
-def study_window(records, period, start="first_overtopping", threshold=0.0):
-    """The one `overtopping.Window` of all runs ``records`` ({key: (t, V)}): half a period
-    before the first overtopping among them, whole periods to the end of the shortest
-    record (module docstring)."""
-    records = {k: overtopping._valid(t, v) for k, (t, v) in records.items()}
-    for key, (t, _) in records.items():
-        if len(t) < 2:
-            raise ValueError(f"run {key} has fewer than two overtopping samples")
-    first = [overtopping.first_time_above(t, v, threshold) for t, v in records.values()]
-    record_start = max(t[0] for t, _ in records.values())
-    record_end = min(t[-1] for t, _ in records.values())
-    return overtopping.analysis_window(first, period, record_start, record_end, start)
-
+# --- the volumes over the window --------------------------------------------------------
 
 def window_volumes(records, window):
     """{key: volume (m²) over ``window``} of the runs ``records`` ({key: (t, V)})."""
@@ -396,7 +383,7 @@ def case_costs(table, baseline):
     return pd.DataFrame(rows)
 
 
-# --- Markdown and the figure ------------------------------------------------------------
+# --- Markdown ---------------------------------------------------------------------------
 
 def _f(value, fmt, unit=""):
     """``value`` formatted (with `` unit`` after it), or – when it is missing."""
@@ -465,61 +452,3 @@ def to_markdown(table, conv, window, baseline, title="Speed and accuracy"):
         "",
     ]
     return "\n".join(lines)
-
-
-def pareto_figure(table, baseline, title="Speed and accuracy"):
-    """Figure (matplotlib, Agg canvas): (a) |volume error| (%) of each case and design
-    against its wall time, (b) |increase error| (pp) of each case against the wall time of
-    all its designs; the Pareto fronts drawn as steps, the cases labelled."""
-    from matplotlib.figure import Figure
-
-    from .figures import design_colours
-
-    designs = list(dict.fromkeys(table["design"]))
-    colours = design_colours(designs)
-    markers = {"resolution": "o", "time_step": "s", "tolerance": "^"}
-    fig = Figure(figsize=(11, 4.6), layout="constrained")
-    ax_v, ax_i = fig.subplots(1, 2)
-
-    def draw(ax, t, e, names, series, colour, label):
-        t, e = np.asarray(t, float), np.abs(np.asarray(e, float))
-        ok = np.isfinite(t) & np.isfinite(e)
-        for s, m in markers.items():
-            sel = ok & (np.asarray(series) == s)
-            ax.scatter(t[sel], e[sel], marker=m, color=colour, s=36, zorder=3)
-        for ti, ei, n in zip(t[ok], e[ok], np.asarray(names)[ok]):
-            ax.annotate(n, (ti, ei), textcoords="offset points", xytext=(4, 4), fontsize=7)
-        front = pareto_front(t, e)
-        if front.any():
-            order = np.argsort(t[front])
-            ax.step(t[front][order], e[front][order], where="post", color=colour, lw=1.2,
-                    label=f"{label}: Pareto front")
-        return int(ok.sum())
-
-    n_v = 0
-    for d in designs:
-        g = table[table["design"] == d]
-        n_v += draw(ax_v, g[COST], g["volume_error_pct"], g["case"], g["series"],
-                    colours[d], d)
-    per_case = case_costs(table, baseline)
-    n_i = draw(ax_i, per_case[COST], per_case["increase_error_pp"], per_case["case"],
-               per_case["series"], "0.2", "increase")
-    for s, m in markers.items():
-        ax_v.scatter([], [], marker=m, color="0.5", label=s.replace("_", " "))
-    for ax, n, ylabel, head in (
-            (ax_v, n_v, "|volume error| (%)", "(a) overtopping volume, per design"),
-            (ax_i, n_i, "|increase error| (percentage points)",
-             f"(b) increase over {baseline}, per case")):
-        ax.set_xlabel("CPU time of the run (s)")
-        ax.set_ylabel(ylabel)
-        ax.set_title(head, fontsize=10)
-        ax.grid(True, alpha=0.3)
-        if n:
-            ax.set_xscale("log")
-            ax.legend(fontsize=7)
-        else:
-            ax.text(0.5, 0.5, "no finite error: no reference value\n(no overtopping, or "
-                    "see convergence.csv)", ha="center", va="center", transform=ax.transAxes)
-    ax_i.set_xlabel("CPU time of all designs of the case (s)")
-    fig.suptitle(f"{title}: error against the converged value vs. cost", fontsize=11)
-    return fig

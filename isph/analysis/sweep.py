@@ -1,6 +1,6 @@
 """Parametric design studies: one design run over a grid (or zipped lists) of scene
 parameters, each point compared with another design at the same parameter values
-(plain numpy/pandas/matplotlib, no Snakemake).
+(plain pandas, no Snakemake; its figure is `isph.analysis.figures.sweep_figure`).
 
 A sweep (config ``sweeps: {NAME: {design, parameters, compare_with, combine}}``):
 
@@ -33,7 +33,6 @@ import itertools
 import math
 from dataclasses import dataclass, field
 
-import numpy as np
 import pandas as pd
 
 from . import uncertainty
@@ -105,7 +104,8 @@ def has_path(data, key):
     return True
 
 
-def _label(value):
+def value_label(value):
+    """A parameter value as points and figures name it: a float in ``g`` form."""
     return f"{value:g}" if isinstance(value, float) else str(value)
 
 
@@ -113,7 +113,8 @@ def point_name(design, values):
     """``design@leaf=value,…`` (module docstring); the full key where two leaves clash."""
     leaves = [k.split(".")[-1] for k in values]
     keys = [k if leaves.count(k.split(".")[-1]) > 1 else k.split(".")[-1] for k in values]
-    return f"{design}@" + ",".join(f"{k}={_label(v)}" for k, v in zip(keys, values.values()))
+    return f"{design}@" + ",".join(f"{k}={value_label(v)}"
+                                   for k, v in zip(keys, values.values()))
 
 
 def combinations(name, spec):
@@ -223,44 +224,3 @@ def sweep_table(points, comparisons, summary, waves, eurotop_q):
         rows_out.append(row)
     keys = list(points[0].values) if points else []
     return pd.DataFrame(rows_out, columns=keys + list(SWEEP_COLUMNS))
-
-
-def sweep_figure(table, keys, eurotop_curve=None, title="Sweep"):
-    """Overtopping volume (m³/m) of every point against the first parameter, with its 95 %
-    interval; one line per combination of the other parameters; the compared design's
-    volume dashed; EurOtop's estimate (its q times the window length) as a thin line over
-    ``eurotop_curve`` = (x values, volumes m³/m) where given, else at the points."""
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(7.0, 4.5), layout="constrained")
-    ax = fig.subplots()
-    x_key = keys[0]
-    others = keys[1:]
-    groups = table.groupby(others) if others else [((), table)]
-    for i, (label, g) in enumerate(groups):
-        g = g.sort_values(x_key)
-        colour = f"C{i % 10}"
-        x = g[x_key].to_numpy(float)
-        v = g["overtopping_volume_m2"].to_numpy(float)
-        lo = v - g["volume_ci_low_m2"].to_numpy(float)
-        hi = g["volume_ci_high_m2"].to_numpy(float) - v
-        err = np.vstack([np.nan_to_num(lo), np.nan_to_num(hi)])
-        tag = ", ".join(f"{k}={_label(val)}" for k, val in
-                        zip(others, label if isinstance(label, tuple) else (label,)))
-        ax.errorbar(x, v, yerr=err, color=colour, marker="o", capsize=3,
-                    label=f"{g['design'].iloc[0]} (ISPH){', ' + tag if tag else ''}")
-        compared = g["compare_with"].str.split("@").str[0].iloc[0]
-        ax.plot(x, g["compare_volume_m2"].to_numpy(float), color=colour, ls="--",
-                marker="s", ms=4, label=f"{compared} (compared, ISPH)")
-        window = (g["window_end_s"] - g["window_start_s"]).to_numpy(float)
-        if eurotop_curve is None or others:
-            ax.plot(x, g["eurotop_q_m2_s"].to_numpy(float) * window, color=colour, lw=0.8,
-                    ls=":", label="EurOtop (q × window)")
-    if eurotop_curve is not None and not others:
-        ax.plot(*eurotop_curve, color="k", lw=0.8, ls=":", label="EurOtop (q × window)")
-    ax.set_xlabel(f"{x_key} (m)" if x_key.split(".")[-1] in LENGTH_KEYS else x_key)
-    ax.set_ylabel("overtopping volume over the window (m³/m)")
-    ax.set_ylim(bottom=0.0)
-    ax.set_title(title, loc="left", fontsize=10)
-    ax.legend(fontsize=8)
-    return fig

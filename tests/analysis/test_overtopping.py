@@ -63,8 +63,48 @@ def test_window_starts_half_a_period_before_the_first_overtopping():
     np.testing.assert_allclose(w.wave_edges(), 4.41 + 1.4 * np.arange(7))
 
 
+def test_one_window_from_labelled_records():
+    # 'a' first overtops at 5.11 s, 'b' at 5.21 s; b's record stops at 10 s (NaN after it)
+    t = times()
+    va = ramps(t, 5.205, [1e-3] * 7)
+    vb = ramps(t, 5.305, [1e-3] * 7)
+    vb[t > 10.0] = np.nan
+    w = ot.records_window({"a": (t, va), "b": (t, vb)}, T)
+    # start 5.11 − 0.7 = 4.41 s; floor((10 − 4.41)/1.4) = 3 whole periods -> 8.61 s
+    assert (w.start, w.end) == (pytest.approx(4.41), pytest.approx(8.61))
+    assert (w.n_waves, w.period, w.rule) == (3, T, "half a period before the first overtopping")
+    # the rule from the first times and the common span, bit for bit; the same records
+    # unlabelled and in the other order give the same window
+    assert w == ot.analysis_window([5.11, 5.21], T, 0.0, 10.0)
+    assert ot.records_window([(t, vb), (t, va)], T) == w
+    # a threshold of 0.5 mm²: the first samples above it are 5.21 s (a) and 5.31 s (b)
+    assert ot.records_window({"a": (t, va), "b": (t, vb)}, T, threshold=5e-4) == \
+        ot.analysis_window([5.21, 5.31], T, 0.0, 10.0)
+    fixed = ot.records_window({"a": (t, va), "b": (t, vb)}, T, start=2.0)
+    assert (fixed.start, fixed.n_waves, fixed.rule) == (2.0, 5, "fixed start")
+
+
+def test_a_record_of_one_sample_is_refused_naming_it():
+    t = times()
+    va = ramps(t, 5.205, [1e-3] * 7)
+    with pytest.raises(ValueError, match=r"^design 'b' \(repeat 1\) has fewer than two "
+                                         "overtopping samples$"):
+        ot.records_window({"a": (t, va), "design 'b' (repeat 1)": (t[:1], va[:1])}, T)
+    with pytest.raises(ValueError, match=r"^record \('dx0.02', 'porous'\) has fewer than two"):
+        ot.records_window({("dx0.02", "porous"): ([0.0, 1.0], [0.0, np.nan])}, T)
+    with pytest.raises(ValueError, match="^record 1 has fewer than two overtopping samples$"):
+        ot.records_window([(t, va), (t[:1], va[:1])], T)
+    with pytest.raises(ValueError, match="^no records to take the analysis window over$"):
+        ot.records_window({}, T)
+    # analyse names the design and the repeat (design b has one sample that is not NaN)
+    data = gauges_dataset({"a": (t, va), "b": (t, np.where(t == 0.0, 0.0, np.nan))})
+    with pytest.raises(ValueError, match=r"^design 'b' \(repeat 0\) has fewer than two"):
+        ot.analyse(data, T, "a")
+
+
 def test_volumes_discharges_and_increases_are_exact():
     summary, waves, window = ot.analyse(gauges_dataset(three_designs()), T, "porous")
+    assert window == ot.records_window(three_designs(), T)  # the one window of the records
     rows = summary.set_index("variant")
     # six events lie wholly inside the window (centres 5.205 … 12.205 s + lag, each
     # ±0.1 s, the last at 12.405 + 0.1 < 12.81 s); the 7th (13.6 s) is past the record

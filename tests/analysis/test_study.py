@@ -10,7 +10,7 @@ import pandas as pd
 import pytest
 import xarray as xr
 
-from isph.analysis import convergence, study
+from isph.analysis import convergence, figures, overtopping, study
 from isph.analysis.overtopping import Window
 
 TIME_STEP = {"cfl": 0.25, "force_factor": 0.25, "dt_max": 0.002}  # the scene defaults
@@ -115,7 +115,7 @@ def test_one_window_for_every_case_and_design():
     records = {("dx0.02", "porous"): (t, np.where(t >= 3.0, t - 2.9, 0.0)),
                ("dx0.01", "vertical"): (t, np.where(t >= 2.5, 2 * (t - 2.4), 0.0)),
                ("dt2", "porous"): (t[t <= 9.5], np.zeros((t <= 9.5).sum()))}
-    w = study.study_window(records, 1.4)
+    w = overtopping.records_window(records, 1.4)
     # start = 2.5 − 1.4/2 = 1.8 s; floor((9.5 − 1.8)/1.4) = 5 whole periods -> 8.8 s
     assert (w.start, w.n_waves) == (pytest.approx(1.8), 5)
     assert w.end == pytest.approx(8.8)
@@ -123,8 +123,12 @@ def test_one_window_for_every_case_and_design():
     assert vol[("dx0.02", "porous")] == pytest.approx(8.8 - 2.9)
     assert vol[("dx0.01", "vertical")] == pytest.approx(2 * (8.8 - 2.4))
     assert vol[("dt2", "porous")] == 0.0
-    fixed = study.study_window(records, 1.4, start=4.0)
+    fixed = overtopping.records_window(records, 1.4, start=4.0)
     assert (fixed.start, fixed.n_waves, fixed.rule) == (4.0, 3, "fixed start")
+    records[("tol1e-08", "porous")] = (t[:1], np.zeros(1))
+    with pytest.raises(ValueError, match=r"^record \('tol1e-08', 'porous'\) has fewer than "
+                                         "two overtopping samples$"):
+        overtopping.records_window(records, 1.4)
 
 
 # --- convergence ------------------------------------------------------------------------
@@ -293,8 +297,6 @@ def test_a_study_without_the_baseline_is_refused():
 
 
 def test_the_markdown_and_the_figure(tmp_path):
-    from isph.analysis.figures import save
-
     cases, volumes, costs, window = synthetic_study()
     table, conv = study.speed_accuracy(cases, ["porous", "vertical"], "porous", volumes,
                                        costs, window)
@@ -309,7 +311,7 @@ def test_the_markdown_and_the_figure(tmp_path):
     assert sum(line.startswith("| overtopping_volume_m2 |") for line in lines) == 2
     assert "| increase_pct | vertical | 0.01 / 0.015 / 0.02 |" in md
     assert "Analysis window: 5.68–12.68 s" in md
-    fig = study.pareto_figure(table, "porous")
+    fig = figures.pareto_figure(table, "porous")
     ax_v, ax_i = fig.axes[:2]
     # one front per design in (a), the front of the increase in (b)
     assert [line.get_label() for line in ax_v.get_lines()] == ["porous: Pareto front",
@@ -317,7 +319,7 @@ def test_the_markdown_and_the_figure(tmp_path):
     assert [line.get_label() for line in ax_i.get_lines()] == ["increase: Pareto front"]
     front = ax_v.get_lines()[0]
     assert front.get_xdata().tolist() == [100.0, 200.0, 300.0]
-    save(fig, tmp_path / "pareto.png", dpi=60)
+    figures.save(fig, tmp_path / "pareto.png", dpi=60)
     assert (tmp_path / "pareto.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert (tmp_path / "pareto.pdf").read_bytes()[:5] == b"%PDF-"
 
@@ -330,7 +332,7 @@ def test_the_figure_of_a_study_without_any_error():
     assert table["volume_error_pct"].isna().all() and table["increase_error_pp"].isna().all()
     assert list(conv["convergence"]) == ["undefined"] * 3
     assert not table["on_volume_front"].any() and not table["on_increase_front"].any()
-    fig = study.pareto_figure(table, "porous")
+    fig = figures.pareto_figure(table, "porous")
     assert [t.get_text() for t in fig.axes[0].texts] == [
         "no finite error: no reference value\n(no overtopping, or see convergence.csv)"]
     assert isinstance(table, pd.DataFrame)

@@ -5,6 +5,7 @@ synthetic sweep whose volumes are known exactly."""
 import numpy as np
 import pytest
 
+from isph.analysis import figures
 from isph.analysis import overtopping as ot
 from isph.analysis import sweep
 
@@ -80,7 +81,7 @@ def test_the_table_gives_each_point_its_increase_over_its_comparison():
     assert (table["volume_ci_low_m2"] < table["overtopping_volume_m2"]).all()
     assert table["compare_volume_m2"].iloc[2] == pytest.approx(
         table["overtopping_volume_m2"].iloc[2] / 1.1, rel=1e-9)
-    fig = sweep.sweep_figure(table, ["breakwater.crest_level"])
+    fig = figures.sweep_figure(table, ["breakwater.crest_level"])
     assert fig.axes[0].get_xlabel() == "breakwater.crest_level (m)"
 
 

@@ -1,5 +1,6 @@
 """Snakemake script of rule `study_analyse`: the speed–accuracy table, the convergence of
-the resolution series and the Pareto figure of the study (isph.analysis.study).
+the resolution series and the Pareto figure of the study (isph.analysis.study, the window
+of isph.analysis.overtopping.records_window, the figure of isph.analysis.figures).
 
 Every run is read from its folder: gauges.nc (the overtopping volume), particles.nc (steps,
 particles and the solver's wall time, global attributes) and Snakemake's benchmark.tsv
@@ -34,8 +35,8 @@ def main():
         costs[key] = {**study.read_benchmark(Path(gauges).parent / "benchmark.tsv"),
                       **study.read_run(particles)}
         log.info("%s/%s: run %s, %s", *key, r["dir"], costs[key])
-    window = study.study_window(records, period, start=p.analysis["window_start"],
-                                threshold=p.analysis["threshold_m2"])
+    window = overtopping.records_window(records, period, start=p.analysis["window_start"],
+                                        threshold=p.analysis["threshold_m2"])
     log.info("window %.3f-%.3f s (%s), %d waves of T = %g s", window.start, window.end,
              window.rule, window.n_waves, window.period)
     volumes = study.window_volumes(records, window)
@@ -48,7 +49,7 @@ def main():
     preset = Path(out.csv).parents[1].name
     title = f"Speed and accuracy, preset {preset}"
     Path(out.md).write_text(study.to_markdown(table, conv, window, p.baseline, title=title))
-    figures.save(study.pareto_figure(table, p.baseline, title=title), out.png, dpi=p.dpi)
+    figures.save(figures.pareto_figure(table, p.baseline, title=title), out.png, dpi=p.dpi)
     for _, row in conv.iterrows():
         log.info("%s %s: %s, p = %s, extrapolated %s, GCI %s %% (%s)", row["quantity"],
                  row["design"], row["convergence"], row["order"], row["extrapolated"],

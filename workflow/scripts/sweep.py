@@ -91,9 +91,9 @@ def main():
     curve = eurotop_curve(spec, {k: v for k, v in base.items() if k != "seed"},
                           p.eurotop.get(spec["design"]), window.length)
     preset = Path(snakemake.output.csv).parents[1].name
-    fig = isph_sweep.sweep_figure(table, list(spec["parameters"]), curve,
-                                  title=f"Sweep {name}, preset {preset} ({n_rep} repeat(s), "
-                                        f"{window.n_waves} waves)")
+    fig = figures.sweep_figure(table, list(spec["parameters"]), curve,
+                               title=f"Sweep {name}, preset {preset} ({n_rep} repeat(s), "
+                                     f"{window.n_waves} waves)")
     figures.save(fig, snakemake.output.png, dpi=p.dpi)
     for _, row in table.iterrows():
         log.info("%s: V = %.4g m2 [%.4g, %.4g], q = %.4g (EurOtop %.4g) m2/s, over %s "
