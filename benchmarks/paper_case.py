@@ -1,4 +1,4 @@
-"""Benchmark: the paper's case, the porous design of config/variants/porous.yaml
+"""Benchmark: the paper's case, the porous design of config/designs/porous.yaml
 (dx = 0.01 m, about 16,500 particles), stepped with its paddle, SPS and porous drag.
 
 Prints particle-steps per second, the share of each stage and term of the step, and the
@@ -25,7 +25,7 @@ from isph.progress import resident_memory_mb
 from isph.simulation import Simulation
 from stages import print_stage_shares
 
-SCENE = Path(__file__).parents[1] / "config" / "variants" / "porous.yaml"
+SCENE = Path(__file__).parents[1] / "config" / "designs" / "porous.yaml"
 
 
 def advance(sim, n):

@@ -1,8 +1,8 @@
-# Design comparison (SPEC §5): every design below is one scene file config/variants/NAME.yaml,
+# Design comparison (SPEC §5): every design below is one scene file config/designs/NAME.yaml,
 # run with the selected preset, analysed over one shared window and compared with the
 # baseline. Checked against workflow/schemas/config.schema.yaml before any job.
 #
-# Adding a design: copy a scene file to config/variants/NAME.yaml, change what differs and
+# Adding a design: copy a scene file to config/designs/NAME.yaml, change what differs and
 # add one line here, e.g.  - {name: NAME, eurotop: {type: smooth_slope, tan_alpha: 0.5}}
 # (the eurotop and reference entries are optional; the bare name works too).
 

@@ -176,7 +176,7 @@ class RunWriter:
         sc = self.scene
         ds = netCDF4.Dataset(self.part["gauges"], "w", format="NETCDF4")
         self._common(ds, "timeSeries")
-        gauges, probes = sc.section("gauges"), sc.section("probes")
+        gauges, probes = sc.gauges, sc.probes
         ds.createDimension("time", None)
         ds.createDimension("gauge", len(gauges))
         ds.createDimension("probe", len(probes))
@@ -187,8 +187,8 @@ class RunWriter:
         gx = ds.createVariable("gauge_x", "f8", ("gauge",))
         gx.units, gx.long_name = "m", "wave gauge position"
         for i, g in enumerate(gauges):
-            gn[i] = g["name"]
-            gx[i] = g["x"]
+            gn[i] = g.name
+            gx[i] = g.x
         pn = ds.createVariable("probe_name", str, ("probe",))
         pn.long_name = "pressure probe name"
         px = ds.createVariable("probe_x", "f8", ("probe",))
@@ -196,9 +196,9 @@ class RunWriter:
         px.units, px.long_name = "m", "pressure probe horizontal position"
         pz.units, pz.long_name = "m", "pressure probe vertical position"
         for i, p in enumerate(probes):
-            pn[i] = p["name"]
-            px[i] = p["x"]
-            pz[i] = p["z"]
+            pn[i] = p.name
+            px[i] = p.x
+            pz[i] = p.z
         eta = ds.createVariable("eta", "f4", ("gauge", "time"), fill_value=np.float32(np.nan))
         eta.units, eta.long_name = "m", "free-surface elevation"
         eta.standard_name = "sea_surface_height_above_mean_sea_level"
@@ -322,22 +322,22 @@ def open_dataset(path, **kwargs):
 
 def open_run(out_dir):
     """The datasets of a finished run: ``(particles, gauges)`` as xarray Datasets, with the
-    scene name as a ``variant`` coordinate and time in float seconds (`open_dataset`)."""
+    scene name as a ``design`` coordinate and time in float seconds (`open_dataset`)."""
     out_dir = Path(out_dir)
     particles = open_dataset(out_dir / "particles.nc")
     gauges = open_dataset(out_dir / "gauges.nc")
     name = particles.attrs.get("scene_name", out_dir.name)
-    return (particles.assign_coords(variant=name), gauges.assign_coords(variant=name))
+    return (particles.assign_coords(design=name), gauges.assign_coords(design=name))
 
 
 def _with_variant(ds):
     name = ds.attrs.get("scene_name") or Path(ds.encoding.get("source", "run")).parent.name
-    return ds.expand_dims(variant=[name])
+    return ds.expand_dims(design=[name])
 
 
 def open_gauges(out_dirs, **kwargs):
-    """The gauge records of several runs as one dataset (dask-backed), with the variants
-    (scene names) along a ``variant`` dimension: ``xr.open_mfdataset`` over their
+    """The gauge records of several runs as one dataset (dask-backed), with the designs
+    (scene names) along a ``design`` dimension: ``xr.open_mfdataset`` over their
     ``gauges.nc``. The runs share their time coordinate where their gauge intervals
     agree, since every run lands exactly on its sampling times; time is float seconds of
     simulated time (``decode_times=False`` unless ``kwargs`` say otherwise)."""
@@ -345,6 +345,6 @@ def open_gauges(out_dirs, **kwargs):
 
     kwargs.setdefault("decode_times", False)
     paths = [Path(d) / "gauges.nc" for d in out_dirs]
-    return xr.open_mfdataset(paths, combine="nested", concat_dim="variant",
+    return xr.open_mfdataset(paths, combine="nested", concat_dim="design",
                              preprocess=_with_variant, data_vars="minimal", coords="minimal",
                              compat="override", join="outer", **kwargs)

@@ -127,17 +127,17 @@ def paddle_column(scene, fluid_x, fluid_z):
     within the paddle, z_bed, still-water level) or None without a paddle."""
     from .geometry import wall_layers
 
-    pad = scene.section("paddle")
-    if not pad:
+    pad = scene.paddle
+    if pad is None:
         return None
     dx = scene.dx
-    xp = float(pad["x"])
+    xp = pad.x
     face = (fluid_x >= xp) & (fluid_x < xp + dx)
     if not np.any(face):
         raise ValueError("paddle.x: no fluid in front of the paddle")
     z_bed = fluid_z[face].min() - 0.5 * dx
     swl = fluid_z[face].max() + 0.5 * dx
-    top = min(scene.domain["zmax"], swl + 3.0 * float(pad["height"]) + 3 * dx)
+    top = min(scene.domain["zmax"], swl + 3.0 * pad.height + 3 * dx)
     zs = np.arange(z_bed + 0.5 * dx, top, dx)
     n_layers = wall_layers(dx, scene.h)
     x = np.concatenate([np.full(zs.size, xp - (i + 0.5) * dx) for i in range(n_layers)])
@@ -170,7 +170,7 @@ def from_scene(scene):
     nw = geo["wall_x"].shape[0]
     col = paddle_column(scene, fx, fz)
     if col is not None:
-        behind = fx < float(scene.section("paddle")["x"])
+        behind = fx < scene.paddle.x
         fx, fz = fx[~behind], fz[~behind]
         px, pz, pfront, pback, _, _ = col
         pback = np.where(pback >= 0, pback + nw, -1)

@@ -278,7 +278,18 @@ class Scene:
 
     @property
     def solids(self):
+        """The solid bodies' polygons, each a list of (x, z) vertices (m)."""
         return [[tuple(p) for p in s["polygon"]] for s in self.data["solids"]]
+
+    @property
+    def porous_polygons(self):
+        """The porous zones' polygons, each a list of (x, z) vertices (m)."""
+        return [[tuple(p) for p in s["polygon"]] for s in self.data.get("porous", [])]
+
+    @property
+    def still_water_level(self):
+        """z (m) of the still water: the highest top of the fluid regions."""
+        return max(box[3] for box in self.fluid_regions)
 
     # --- the typed sections (`isph.sections`), built once ---
     @cached_property

@@ -13,7 +13,7 @@ import yaml
 from isph import geometry
 from isph import scene as scene_mod
 
-VARIANTS = Path(__file__).parents[1] / "config" / "variants"
+DESIGN_DIR = Path(__file__).parents[1] / "config" / "designs"
 BED = [[-5.3, -0.35], [0.7, -0.35], [0.7, -0.28], [-5.3, -0.28]]
 CAISSON = [[0.0, -0.28], [0.18, -0.28], [0.18, 0.02], [0.0, 0.02]]
 ARMOUR = [[-0.50, -0.28], [0.0, -0.28], [0.0, 0.02], [-0.05, 0.02]]
@@ -26,7 +26,7 @@ DRAWN = {
 
 
 def raw(name):
-    return yaml.safe_load((VARIANTS / f"{name}.yaml").read_text())
+    return yaml.safe_load((DESIGN_DIR / f"{name}.yaml").read_text())
 
 
 def as_drawn(name, dx):

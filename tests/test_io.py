@@ -12,7 +12,6 @@ import xarray as xr
 import yaml
 
 from isph import cli, io
-from isph.particles import FLUID
 
 
 def small_tank(tank_scene, duration=0.2, **extra):
@@ -44,7 +43,7 @@ def test_round_trip_of_every_variable_and_attribute(tmp_path, tank_scene):
         assert particles.attrs[key] == value and gauges.attrs[key] == value
     assert yaml.safe_load(particles.attrs["scene"]) == sim.scene.data
     assert particles.attrs["isph_version"] and particles.attrs["platform"]
-    assert particles.variant.item() == "tank"
+    assert particles.design.item() == "tank"
     assert list(gauges.gauge_name.values) == ["mid", "side"]
     np.testing.assert_array_equal(gauges.gauge_x.values, [0.25, 0.05])
     assert gauges.sizes["time"] == 11 and gauges.overtopping_volume.units == "m2"
@@ -166,7 +165,7 @@ def test_gauges_of_several_runs_open_as_one_dataset(tmp_path, tank_scene):
         cli.run(path, tmp_path / name, progress=False)
         dirs.append(tmp_path / name)
     ds = io.open_gauges(dirs)
-    assert list(ds.variant.values) == ["shallow", "deep"]
-    assert ds.eta.dims == ("variant", "gauge", "time") and ds.sizes["time"] == 6
+    assert list(ds.design.values) == ["shallow", "deep"]
+    assert ds.eta.dims == ("design", "gauge", "time") and ds.sizes["time"] == 6
     eta0 = ds.eta.isel(time=0, gauge=0).compute().values
     np.testing.assert_allclose(eta0, [0.15, 0.2], atol=0.025 / 4)

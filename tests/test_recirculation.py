@@ -4,7 +4,6 @@ particles re-enter first landed first."""
 
 import math
 
-import numpy as np
 import pytest
 
 from isph import scene as scene_mod

@@ -117,8 +117,9 @@ def mean_discharge(kind, freeboard, height, period, g=G, **params):
 
 
 def from_scene(scene, settings, still_water_level=0.0):
-    """The EurOtop mean discharge (m²/s) for a scene (dict, SPEC §4) and the design's
-    ``settings`` (``{type: ..., coefficients...}``), or NaN when ``settings`` is empty.
+    """The EurOtop mean discharge (m²/s) for a scene (`isph.scene.Scene`, SPEC §4) and the
+    design's ``settings`` (``{type: ..., coefficients...}``), or NaN when ``settings`` is
+    empty.
 
     Rc = overtopping.z_min − still-water level (0 by the axes of SPEC §3), H and T from
     the paddle, g from the scene's gravity; for a smooth slope whose scene has a
@@ -127,15 +128,15 @@ def from_scene(scene, settings, still_water_level=0.0):
     if not settings:
         return float("nan")
     params = {k: v for k, v in settings.items() if k != "type"}
-    bw = scene.get("breakwater") or {}
+    bw = scene.data.get("breakwater") or {}
     if settings["type"] == "smooth_slope" and bw.get("type") == "sloping_wall":
         # the structure's own slope, 1:armour_slope, in place of the settings' tan_alpha
-        params["tan_alpha"] = 1.0 / float(bw.get("armour_slope", 1.5))
-    try:
-        freeboard = scene["overtopping"]["z_min"] - still_water_level
-        height, period = scene["paddle"]["height"], scene["paddle"]["period"]
-    except KeyError as exc:
-        raise ValueError(f"scene '{scene.get('name')}' has no {exc.args[0]} section, which "
-                         "the EurOtop estimate needs") from None
-    g = abs(scene.get("gravity", -G))
-    return mean_discharge(settings["type"], freeboard, height, period, g=g, **params)
+        params["tan_alpha"] = 1.0 / float(bw["armour_slope"])
+    for key in ("overtopping", "paddle"):
+        if getattr(scene, key) is None:
+            raise ValueError(f"scene '{scene.name}' has no {key} section, which the EurOtop "
+                             "estimate needs")
+    freeboard = scene.overtopping.z_min - still_water_level
+    g = abs(scene.gravity)
+    return mean_discharge(settings["type"], freeboard, scene.paddle.height,
+                          scene.paddle.period, g=g, **params)

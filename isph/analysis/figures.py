@@ -64,10 +64,9 @@ def still_water_crossing(scene, level=0.0):
     """The seaward-most x (m) at which a solid or porous polygon meets the still-water
     level z = ``level`` (where waves meet the structure), landward of the paddle; the
     overtopping line's x when no polygon crosses it."""
-    x_paddle = (scene.get("paddle") or {}).get("x", scene["domain"]["xmin"])
+    x_paddle = scene.paddle.x if scene.paddle else scene.domain["xmin"]
     xs = []
-    for item in list(scene.get("solids", [])) + list(scene.get("porous", [])):
-        pts = item["polygon"]
+    for pts in scene.solids + scene.porous_polygons:
         for (x0, z0), (x1, z1) in zip(pts, pts[1:] + pts[:1]):
             if (z0 - level) * (z1 - level) <= 0 and z0 != z1:
                 x = x0 + (level - z0) * (x1 - x0) / (z1 - z0)
@@ -75,54 +74,49 @@ def still_water_crossing(scene, level=0.0):
                     xs.append(x)
     if xs:
         return float(min(xs))
-    return float((scene.get("overtopping") or {}).get("x", scene["domain"]["xmax"]))
+    return float(scene.overtopping.x if scene.overtopping else scene.domain["xmax"])
 
 
 def draw_geometry(ax, scene, gauges=True, probes=True, labels=False):
-    """Draw a scene's set-up on ``ax``: initial water, solids, porous zones, the still-water
-    line, the paddle, gauges, probes and the overtopping line."""
-    for box in scene.get("fluid_regions", []):
-        x0, z0, x1, z1 = box["box"]
+    """Draw a scene's (`isph.scene.Scene`) set-up on ``ax``: initial water, solids, porous
+    zones, the still-water line, the paddle, gauges, probes and the overtopping line."""
+    for x0, z0, x1, z1 in scene.fluid_regions:
         ax.add_patch(Rectangle((x0, z0), x1 - x0, z1 - z0, color=WATER_COLOUR, lw=0, zorder=0))
-    for item in scene.get("solids", []):
-        ax.add_patch(Polygon(item["polygon"], closed=True, fc=SOLID_COLOUR, ec="0.25",
-                             lw=0.6, zorder=2))
-    for item in scene.get("porous", []):
-        ax.add_patch(Polygon(item["polygon"], closed=True, fc=POROUS_COLOUR, ec="0.35",
-                             hatch="xx", lw=0.6, alpha=0.8, zorder=2,
+    for poly in scene.solids:
+        ax.add_patch(Polygon(poly, closed=True, fc=SOLID_COLOUR, ec="0.25", lw=0.6, zorder=2))
+    for poly in scene.porous_polygons:
+        ax.add_patch(Polygon(poly, closed=True, fc=POROUS_COLOUR, ec="0.35", hatch="xx",
+                             lw=0.6, alpha=0.8, zorder=2,
                              label="porous layer" if labels else None))
-    dom = scene["domain"]
-    paddle = scene.get("paddle")
-    x_start = paddle["x"] if paddle else dom["xmin"]
+    dom = scene.domain
+    paddle = scene.paddle
+    x_start = paddle.x if paddle else dom["xmin"]
     ax.plot([x_start, still_water_crossing(scene)], [0.0, 0.0], color="tab:blue", lw=1.0,
             zorder=3, label="still water" if labels else None)
     if paddle:
-        top = 3.0 * paddle["height"]
-        ax.plot([paddle["x"], paddle["x"]], [-paddle["depth"], top], color="k", lw=2.5,
-                zorder=4, label="paddle" if labels else None)
+        ax.plot([paddle.x, paddle.x], [-paddle.depth, 3.0 * paddle.height], color="k",
+                lw=2.5, zorder=4, label="paddle" if labels else None)
     if gauges:
-        for i, g in enumerate(scene.get("gauges", [])):
-            ax.axvline(g["x"], color="tab:green", ls=":", lw=0.9, zorder=3,
+        for i, g in enumerate(scene.gauges):
+            ax.axvline(g.x, color="tab:green", ls=":", lw=0.9, zorder=3,
                        label="wave gauges" if labels and i == 0 else None)
-    if probes:
-        pr = scene.get("probes", [])
-        if pr:
-            ax.plot([p["x"] for p in pr], [p["z"] for p in pr], "o", ms=3, color="k",
-                    zorder=5, label="pressure probes" if labels else None)
-    ot = scene.get("overtopping")
+    if probes and scene.probes:
+        ax.plot([p.x for p in scene.probes], [p.z for p in scene.probes], "o", ms=3,
+                color="k", zorder=5, label="pressure probes" if labels else None)
+    ot = scene.overtopping
     if ot:
-        ax.plot([ot["x"], ot["x"]], [ot["z_min"], dom["zmax"]], color="tab:red", lw=1.5,
-                zorder=5, label="overtopping line" if labels else None)
+        ax.plot([ot.x, ot.x], [ot.z_min, dom["zmax"]], color="tab:red", lw=1.5, zorder=5,
+                label="overtopping line" if labels else None)
 
 
 def plot_setups(scenes, window):
-    """Fig. 1: one row per design (``scenes``: {name: scene dict}), the whole flume on the
+    """Fig. 1: one row per design (``scenes``: {name: Scene}), the whole flume on the
     left and the structure (``window``: {xmin, xmax, zmin, zmax}, m) on the right."""
     n = len(scenes)
     fig = Figure(figsize=(11, 1.9 * n + 0.8), layout="constrained")
     axes = np.atleast_2d(fig.subplots(n, 2, gridspec_kw={"width_ratios": [2.2, 1]}))
     for row, (name, sc) in enumerate(scenes.items()):
-        dom = sc["domain"]
+        dom = sc.domain
         full, zoom = axes[row]
         draw_geometry(full, sc, probes=False, labels=row == 0)
         full.set_xlim(dom["xmin"], dom["xmax"])
@@ -215,7 +209,7 @@ def colourbar_extend(values, limits):
 def structure_level(particles, scene, times):
     """Highest z (m) of fluid particles within 2 Δx of `still_water_crossing` at each
     of ``times`` (snapshot times, s); NaN where there is none."""
-    x_c, dx = still_water_crossing(scene), scene["dx"]
+    x_c, dx = still_water_crossing(scene), scene.dx
     sub = particles[["x", "z", "status"]].sel(time=list(times)).load()
     fluid = np.asarray(particles["kind"].values) == FLUID
     x, z, st = sub["x"].values, sub["z"].values, sub["status"].values
@@ -253,7 +247,7 @@ def pick_instants(particles, t, volume, scene, wave):
     """{"interaction": s, "overtopping": s, "overtopped": bool}: the two snapshot times of
     the field figures for one design within ``wave`` = (t0, t1) (module docstring).
     ``t``, ``volume``: the design's cumulative overtopping record (s, m²)."""
-    period = scene["paddle"]["period"] if scene.get("paddle") else wave[1] - wave[0]
+    period = scene.paddle.period if scene.paddle else wave[1] - wave[0]
     snaps = np.asarray(particles["time"].values, float)
     inside = snaps[(snaps >= wave[0] - 1e-9) & (snaps <= wave[1] + 1e-9)]
     if len(inside) == 0:
@@ -278,9 +272,6 @@ def plot_field(snaps, quantity, limits, scene, window, title):
     snap}, from `snapshot`), fluid particles coloured by ``quantity`` within ``limits``,
     walls grey, the porous zone outlined and the overtopping line in red."""
     spec = QUANTITIES[quantity]
-    fluid = scene.get("fluid", {})
-    rho0, nu0 = fluid.get("rho0", 1000.0), fluid.get("nu", 1.0e-6)
-    g = scene.get("gravity", -9.81)
     width_m = window["xmax"] - window["xmin"]
     height_m = window["zmax"] - window["zmin"]
     panel_w = 6.4
@@ -289,27 +280,26 @@ def plot_field(snaps, quantity, limits, scene, window, title):
                  layout="constrained")
     axes = np.atleast_1d(fig.subplots(len(snaps), 1, sharex=True))
     points_per_m = panel_w * 72.0 / width_m
-    size = (scene["dx"] * points_per_m) ** 2
+    size = (scene.dx * points_per_m) ** 2
     norm = Normalize(*limits)
     cmap = colormaps[spec["cmap"]]
     shown = []
     for ax, (key, panel_title) in zip(axes, [p for p in PANELS if p[0] in snaps]):
         snap = snaps[key]
         m = fluid_mask(snap)
-        shown.append(field_values(snap, quantity, rho0, g, nu0))
+        shown.append(field_values(snap, quantity, scene.rho0, scene.gravity, scene.nu))
         solid = (snap["kind"] != FLUID) & np.isfinite(snap["x"])
-        for item in scene.get("solids", []):  # the bodies, whose wall particles are a rim
-            ax.add_patch(Polygon(item["polygon"], closed=True, fc="0.6", ec="none", zorder=0))
+        for poly in scene.solids:  # the bodies, whose wall particles are a rim
+            ax.add_patch(Polygon(poly, closed=True, fc="0.6", ec="none", zorder=0))
         ax.scatter(snap["x"][solid], snap["z"][solid], s=size, c="0.6", marker="s", lw=0,
                    rasterized=True)
         ax.scatter(snap["x"][m], snap["z"][m], s=size, c=shown[-1], cmap=cmap, norm=norm,
                    lw=0, rasterized=True)
-        for item in scene.get("porous", []):
-            ax.add_patch(Polygon(item["polygon"], closed=True, fill=False, ec="k", ls="--",
-                                 lw=0.8))
-        ot = scene.get("overtopping")
+        for poly in scene.porous_polygons:
+            ax.add_patch(Polygon(poly, closed=True, fill=False, ec="k", ls="--", lw=0.8))
+        ot = scene.overtopping
         if ot:
-            ax.plot([ot["x"], ot["x"]], [ot["z_min"], window["zmax"]], color="tab:red", lw=1.0)
+            ax.plot([ot.x, ot.x], [ot.z_min, window["zmax"]], color="tab:red", lw=1.0)
         ax.set_xlim(window["xmin"], window["xmax"])
         ax.set_ylim(window["zmin"], window["zmax"])
         ax.set_aspect("equal")
@@ -345,7 +335,7 @@ def plot_overtopping(records, summary, waves, window, baseline):
     markers."""
     names = list(records)
     colours = design_colours(names)
-    rows = summary.set_index("variant")
+    rows = summary.set_index("design")
     n_rep = int(waves["repeat"].max()) + 1 if "repeat" in waves and len(waves) else 1
     fig = Figure(figsize=(8.5, 8.5), layout="constrained")
     ax, bx, cx = fig.subplots(3, 1, gridspec_kw={"height_ratios": [3, 2, 1.6]})
@@ -370,7 +360,7 @@ def plot_overtopping(records, summary, waves, window, baseline):
     ax.set_ylim(bottom=0.0)
     width = 0.8 / max(1, len(names))
     for i, name in enumerate(names):
-        per = waves[waves["variant"] == name].groupby("wave")["volume_m2"]
+        per = waves[waves["design"] == name].groupby("wave")["volume_m2"]
         mean, low, high = per.mean(), per.min(), per.max()
         pos = mean.index.values + (i - (len(names) - 1) / 2) * width
         bars = {"yerr": np.vstack([mean - low, high - mean]), "capsize": 2,
@@ -459,16 +449,16 @@ def plot_incident_wave(gauges, scenes, reports):
     gauge over the whole periods before the structure's reflection is back (``reports``:
     {name: row of `wave_report.report`}) folded onto one period, with its first harmonic's
     phase put at Fenton's crest, over Fenton's and linear theory's profiles. ``gauges``:
-    {name: gauges.nc dataset}; ``scenes``: {name: scene dict}."""
+    {name: gauges.nc dataset}; ``scenes``: {name: Scene}."""
     from . import wave_report, waves
 
     names = list(gauges)
     colours = design_colours(names)
     fig = Figure(figsize=(8.5, 4.2), layout="constrained")
     ax = fig.subplots()
-    pad = scenes[names[0]]["paddle"]
-    H, T, d = float(pad["height"]), float(pad["period"]), float(pad["depth"])
-    ref, lin = waves.fenton(H, T, d), waves.linear(H, T, d)
+    pad, g = scenes[names[0]].paddle, abs(scenes[names[0]].gravity)
+    H, T, d = pad.height, pad.period, pad.depth
+    ref, lin = waves.fenton(H, T, d, g), waves.linear(H, T, d, g)
     phase = np.linspace(-math.pi, math.pi, 361)
     ax.plot(phase / (2 * math.pi), ref.eta(phase), color="k", lw=2.0,
             label=f"Fenton: H = {H:g} m, crest {ref.crest:+.3f} m, L = {ref.length:.3f} m")
@@ -482,8 +472,7 @@ def plot_incident_wave(gauges, scenes, reports):
         ds = gauges[name]
         t = ds["time"].values
         m = (t >= r["incident_window_start_s"] - 1e-9) & (t < r["incident_window_end_s"] - 1e-9)
-        swl = max(b["box"][3] for b in scenes[name]["fluid_regions"])
-        eta = ds["eta"].isel(gauge=lv).values[m] - swl
+        eta = ds["eta"].isel(gauge=lv).values[m] - scenes[name].still_water_level
         ph, mean = waves.phase_average(t[m], eta, T)
         a1 = np.nansum(np.nan_to_num(mean) * np.exp(-1j * ph))  # crest of the 1st harmonic
         shifted = np.mod(ph + np.angle(a1) + math.pi, 2 * math.pi) - math.pi

@@ -1,8 +1,8 @@
 """Overtopping volumes, mean discharges and their increase over a baseline design.
 
-Input: the gauge records of several designs as one dataset with a ``variant`` dimension
+Input: the gauge records of several designs as one dataset with a ``design`` dimension
 (``isph.io.open_gauges``, dask-backed ``xr.open_mfdataset``), whose
-``overtopping_volume(variant, time)`` is the cumulative volume per metre of crest, m²
+``overtopping_volume(design, time)`` is the cumulative volume per metre of crest, m²
 (m³ per m), that has crossed the overtopping line landward.
 
 The analysis window (`records_window`) is one interval of time, the same for every design
@@ -40,13 +40,13 @@ import pandas as pd
 from . import markdown, uncertainty
 
 SUMMARY_COLUMNS = (
-    "variant", "overtopping_volume_m2", "volume_ci_low_m2", "volume_ci_high_m2",
+    "design", "overtopping_volume_m2", "volume_ci_low_m2", "volume_ci_high_m2",
     "increase_pct", "increase_ci_low_pct", "increase_ci_high_pct", "paper_increase_pct",
     "paper_inside_ci", "liu_increase_pct", "liu_inside_ci", "eurotop_q_m2_s", "isph_q_m2_s",
     "eurotop_increase_pct", "eurotop_type", "first_overtopping_s", "window_start_s",
     "window_end_s", "n_waves", "n_repeats",
 )
-PER_WAVE_COLUMNS = ("variant", "repeat", "wave", "t_start_s", "t_end_s", "volume_m2")
+PER_WAVE_COLUMNS = ("design", "repeat", "wave", "t_start_s", "t_end_s", "volume_m2")
 
 
 @dataclass(frozen=True)
@@ -173,26 +173,26 @@ def _valid(t, volume):
 
 
 def _records(gauges):
-    """{variant: (t, V)} of a dataset with a variant dimension (NaN samples dropped)."""
+    """{design: (t, V)} of a dataset with a design dimension (NaN samples dropped)."""
     v = gauges["overtopping_volume"].load()
     t = gauges["time"].values
-    return {str(name): _valid(t, v.sel(variant=name).values) for name in v["variant"].values}
+    return {str(name): _valid(t, v.sel(design=name).values) for name in v["design"].values}
 
 
 def analyse(gauges, period, baseline, start="first_overtopping", threshold=0.0):
     """Overtopping of every design over the window shared by all designs and repeats.
 
-    ``gauges``: one dataset with a variant dimension (`isph.io.open_gauges`), or a list of
+    ``gauges``: one dataset with a design dimension (`isph.io.open_gauges`), or a list of
     them, one per repeat (index = repeat number), each with the same designs.
 
-    Returns ``(summary, waves, window)``: ``summary`` a DataFrame, one row per variant with
+    Returns ``(summary, waves, window)``: ``summary`` a DataFrame, one row per design with
     ``overtopping_volume_m2`` (the mean over repeats of the window volume, m²) and its 95 %
     interval ``volume_ci_low_m2``/``volume_ci_high_m2``, ``isph_q_m2_s`` (m²/s),
     ``increase_pct`` over ``baseline`` (of the summed volumes of all repeats) and its
     paired interval ``increase_ci_low_pct``/``increase_ci_high_pct``
     (`isph.analysis.uncertainty`), ``first_overtopping_s`` (the earliest over repeats),
     ``window_start_s``, ``window_end_s``, ``n_waves``, ``n_repeats``; ``waves`` a DataFrame
-    of the per-wave volumes (variant, repeat, wave, t_start_s, t_end_s, volume_m2);
+    of the per-wave volumes (design, repeat, wave, t_start_s, t_end_s, volume_m2);
     ``window`` the `Window`."""
     runs = list(gauges) if isinstance(gauges, (list, tuple)) else [gauges]
     if not runs:
@@ -228,7 +228,7 @@ def analyse(gauges, period, baseline, start="first_overtopping", threshold=0.0):
             rise = increase_pct(mean_volume, float(np.mean(volumes[baseline])))
             i_low = i_high = math.nan
         rows.append({
-            "variant": name,
+            "design": name,
             "overtopping_volume_m2": mean_volume,
             "volume_ci_low_m2": v_low,
             "volume_ci_high_m2": v_high,
@@ -245,7 +245,7 @@ def analyse(gauges, period, baseline, start="first_overtopping", threshold=0.0):
         })
         for k in range(len(runs)):
             for j, vol in enumerate(per_wave[name][k]):
-                wave_rows.append({"variant": name, "repeat": k, "wave": j + 1,
+                wave_rows.append({"design": name, "repeat": k, "wave": j + 1,
                                   "t_start_s": edges[j], "t_end_s": edges[j + 1],
                                   "volume_m2": float(vol)})
     waves = pd.DataFrame(wave_rows, columns=list(PER_WAVE_COLUMNS))
@@ -256,27 +256,27 @@ def summary_table(isph, baseline, references=None, eurotop=None):
     """The summary of SPEC §5: ``isph`` (from `analyse`) with the reference increases and
     the EurOtop estimates added, columns in the order of `SUMMARY_COLUMNS`.
 
-    ``references``: {variant: {"paper": %, "liu": %}} (missing: NaN; the baseline's are 0
-    by definition); ``eurotop``: {variant: (type or None, q in m²/s or NaN)}."""
+    ``references``: {design: {"paper": %, "liu": %}} (missing: NaN; the baseline's are 0
+    by definition); ``eurotop``: {design: (type or None, q in m²/s or NaN)}."""
     references = references or {}
     eurotop = eurotop or {}
     table = isph.copy()
     for key in ("paper", "liu"):
         table[f"{key}_increase_pct"] = [
             0.0 if v == baseline else float(references.get(v, {}).get(key, math.nan))
-            for v in table["variant"]]
+            for v in table["design"]]
         # whether the reference lies in the 95 % interval of the increase (empty: no
         # reference, no interval, or the baseline itself, whose increase is 0 by definition)
         table[f"{key}_inside_ci"] = pd.array(
-            [None if r["variant"] == baseline else
+            [None if r["design"] == baseline else
              uncertainty.inside(r[f"{key}_increase_pct"], r["increase_ci_low_pct"],
                     r["increase_ci_high_pct"]) for _, r in table.iterrows()], dtype="boolean")
-    kinds = {v: (eurotop.get(v) or (None, math.nan))[0] for v in table["variant"]}
-    q = {v: float((eurotop.get(v) or (None, math.nan))[1]) for v in table["variant"]}
-    table["eurotop_type"] = [kinds[v] or "" for v in table["variant"]]
-    table["eurotop_q_m2_s"] = [q[v] for v in table["variant"]]
+    kinds = {v: (eurotop.get(v) or (None, math.nan))[0] for v in table["design"]}
+    q = {v: float((eurotop.get(v) or (None, math.nan))[1]) for v in table["design"]}
+    table["eurotop_type"] = [kinds[v] or "" for v in table["design"]]
+    table["eurotop_q_m2_s"] = [q[v] for v in table["design"]]
     q_base = q.get(baseline, math.nan)
-    table["eurotop_increase_pct"] = [increase_pct(q[v], q_base) for v in table["variant"]]
+    table["eurotop_increase_pct"] = [increase_pct(q[v], q_base) for v in table["design"]]
     return table[list(SUMMARY_COLUMNS)]
 
 
@@ -309,8 +309,17 @@ def format_interval(value, low, high, kind):
     return f"{text} [{low:.3g}, {high:.3g}]"
 
 
+def with_spec_names(table):
+    """A copy of a design table (the summary or the per-wave volumes) with the column
+    ``variant`` beside ``design``, the same names: SPEC §5 and §6 name that column of
+    ``overtopping.csv`` and ``per_wave.csv`` so, and their readers find it there."""
+    out = table.copy()
+    out.insert(out.columns.get_loc("design") + 1, "variant", out["design"])
+    return out
+
+
 MARKDOWN_COLUMNS = (
-    ("variant", "design", None),
+    ("design", "design", None),
     ("overtopping_volume_m2", "volume (m³/m) [95 %]", "sci"),
     ("increase_pct", "increase [95 %]", "pct"),
     ("paper_increase_pct", "paper (ISPH)", "pct"),
@@ -338,9 +347,9 @@ def _inside_note(table, baseline):
         col = f"{key}_inside_ci"
         if col not in table:
             continue
-        rows = table[(table["variant"] != baseline) & table[col].notna()]
-        inside = [r["variant"] for _, r in rows.iterrows() if r[col]]
-        outside = [r["variant"] for _, r in rows.iterrows() if not r[col]]
+        rows = table[(table["design"] != baseline) & table[col].notna()]
+        inside = [r["design"] for _, r in rows.iterrows() if r[col]]
+        outside = [r["design"] for _, r in rows.iterrows() if not r[col]]
         parts = ([f"inside the interval for {', '.join(inside)}"] if inside else []) + \
                 ([f"outside it for {', '.join(outside)}" if inside else
                   f"outside the interval for {', '.join(outside)}"] if outside else [])
@@ -356,7 +365,7 @@ def to_markdown(table, window, baseline, title="Overtopping"):
     rows = []
     for _, row in table.iterrows():
         cells = [_cell(row, c, kind) for c, _, kind in MARKDOWN_COLUMNS]
-        if row["variant"] == baseline:  # its increases are 0 by definition
+        if row["design"] == baseline:  # its increases are 0 by definition
             for i, (c, _, _) in enumerate(MARKDOWN_COLUMNS):
                 if c in ("increase_pct", "paper_increase_pct", "liu_increase_pct",
                          "eurotop_increase_pct"):

@@ -89,11 +89,12 @@ class Case:
     source: str
 
     def overrides(self, time_step):
-        """The scene keys this case replaces, given the scene's ``time_step`` section
-        (its cfl, force_factor and dt_max are multiplied by the factor)."""
+        """The scene keys this case replaces, given the scene's ``time_step``
+        (`isph.sections.TimeStep`: its cfl, force_factor and dt_max are multiplied by the
+        factor)."""
         out = {"dx": self.dx}
         if self.series == "time_step":
-            out["time_step"] = {key: _round(self.time_step_factor * float(time_step[key]))
+            out["time_step"] = {key: _round(self.time_step_factor * getattr(time_step, key))
                                 for key in ("cfl", "force_factor", "dt_max")}
         elif self.series == "tolerance":
             out["pressure_solver"] = {"tolerance": self.tolerance}

@@ -192,14 +192,14 @@ SWEEP_COLUMNS = (
 def sweep_table(points, comparisons, summary, waves, eurotop_q):
     """The sweep's table, one row per point: the parameter values (one column per key),
     then `SWEEP_COLUMNS`. ``summary``/``waves``: `isph.analysis.overtopping.analyse` over
-    all the sweep's runs (variants named by point); ``eurotop_q``: {point name: m²/s}."""
-    rows = summary.set_index("variant")
+    all the sweep's runs (designs named by point); ``eurotop_q``: {point name: m²/s}."""
+    rows = summary.set_index("design")
     rows_out = []
     for p in points:
         r = rows.loc[p.name]
         row = dict(p.values)
         cmp = comparisons[p.name]
-        v = waves[waves["variant"] == p.name].sort_values(["repeat", "wave"])
+        v = waves[waves["design"] == p.name].sort_values(["repeat", "wave"])
         row.update({
             "point": p.name, "design": p.design,
             "compare_with": cmp.name,
@@ -213,7 +213,7 @@ def sweep_table(points, comparisons, summary, waves, eurotop_q):
         })
         row["compare_volume_m2"] = rows.loc[cmp.name, "overtopping_volume_m2"]
         if r["n_waves"] > 0:  # paired wave by wave, repeat by repeat
-            b = waves[waves["variant"] == cmp.name].sort_values(["repeat", "wave"])
+            b = waves[waves["design"] == cmp.name].sort_values(["repeat", "wave"])
             units, base = v["volume_m2"].to_numpy(), b["volume_m2"].to_numpy()
             row["increase_pct"] = uncertainty.increase(units, base)
             row["increase_ci_low_pct"], row["increase_ci_high_pct"] = \

@@ -33,7 +33,7 @@ from . import waves
 from .reflection import separate
 
 COLUMNS = (
-    "variant", "incident_height_m", "reflected_height_m", "reflection_coefficient",
+    "design", "incident_height_m", "reflected_height_m", "reflection_coefficient",
     "fenton_first_harmonic_m", "incident_error_pct", "level_gauge", "mean_level_start_m",
     "mean_level_end_m", "mean_level_drift_m", "incident_window_start_s",
     "incident_window_end_s", "gauge_crest_m", "gauge_trough_m", "gauge_height_m",
@@ -53,20 +53,20 @@ def group_velocity(period, depth, g=9.81):
 def structure_x(scene):
     """The seaward end of the structure (m): the smallest x of the solids and porous zones
     that rise above the bed of the paddle's water, or the overtopping line's x."""
-    bed = scene["paddle"]["x"], min(r["box"][1] for r in scene["fluid_regions"])
+    bed = scene.paddle.x, min(r[1] for r in scene.fluid_regions)
     xs = []
-    for item in list(scene.get("solids", [])) + list(scene.get("porous", [])):
-        pts = np.asarray(item["polygon"], float)
+    for poly in scene.solids + scene.porous_polygons:
+        pts = np.asarray(poly, float)
         above = pts[:, 1] > bed[1] + 1e-9
         if np.any(above) and pts[:, 0].min() > bed[0]:
             xs.append(pts[:, 0].min())
     if xs:
         return float(min(xs))
-    return float(scene["overtopping"]["x"]) if scene.get("overtopping") else math.nan
+    return scene.overtopping.x if scene.overtopping else math.nan
 
 
 def _gauges(scene, group):
-    return [i for i, g in enumerate(scene.get("gauges", [])) if g.get("group") == group]
+    return [i for i, g in enumerate(scene.gauges) if g.group == group]
 
 
 def level_gauge(scene):
@@ -74,35 +74,34 @@ def level_gauge(scene):
     marked = _gauges(scene, "level")
     if marked:
         return marked[0]
-    gauges = scene.get("gauges", [])
-    if not gauges:
+    if not scene.gauges:
         return None
-    return int(np.argmin([abs(g["x"] - scene["paddle"]["x"]) for g in gauges]))
+    return int(np.argmin([abs(g.x - scene.paddle.x) for g in scene.gauges]))
 
 
 def _window_mask(t, start, end):
     return (t >= start - 1e-9) & (t < end - 1e-9)
 
 
-def report(name, t, eta, scene, window, g=9.81):
+def report(name, t, eta, scene, window):
     """The row (a dict, keys `COLUMNS`) of one run: ``t`` (s) and ``eta`` (gauge × time,
-    m) its gauge records, ``scene`` its scene (a dict), ``window`` the analysis
-    `overtopping.Window`."""
+    m) its gauge records, ``scene`` its `isph.scene.Scene` (the wave, the gauges, g),
+    ``window`` the analysis `overtopping.Window`."""
     t = np.asarray(t, float)
     eta = np.asarray(eta, float)
-    pad = scene["paddle"]
-    H, T, d = float(pad["height"]), float(pad["period"]), float(pad["depth"])
+    pad, g = scene.paddle, abs(scene.gravity)
+    H, T, d = pad.height, pad.period, pad.depth
     ref = waves.fenton(H, T, d, g)
-    swl = max(r["box"][3] for r in scene["fluid_regions"])  # the still-water level, m
+    swl = scene.still_water_level  # m
     row = dict.fromkeys(COLUMNS, math.nan)
-    row.update(variant=name, fenton_first_harmonic_m=ref.first_harmonic,
+    row.update(design=name, fenton_first_harmonic_m=ref.first_harmonic,
                fenton_crest_m=ref.crest, fenton_trough_m=ref.trough, fenton_height_m=H,
                fenton_length_m=ref.length, linear_length_m=2 * math.pi / wavenumber(T, d, g),
                level_gauge="")
     toe = _gauges(scene, "toe")
     whole = _window_mask(t, window.start, window.end)
     if len(toe) >= 3 and window.n_waves >= 1:
-        x = np.array([scene["gauges"][i]["x"] for i in toe])
+        x = np.array([scene.gauges[i].x for i in toe])
         rec = eta[toe][:, whole]
         if np.all(np.isfinite(rec)):
             a_i, a_r, k_r = separate(t[whole], rec, x, T, d, g, wavenumber=ref.wavenumber)
@@ -112,7 +111,7 @@ def report(name, t, eta, scene, window, g=9.81):
     lv = level_gauge(scene)
     if lv is None:
         return row
-    row["level_gauge"] = scene["gauges"][lv]["name"]
+    row["level_gauge"] = scene.gauges[lv].name
     if window.n_waves >= 1:
         first = _window_mask(t, window.start, window.start + T)
         last = _window_mask(t, window.end - T, window.end)
@@ -120,8 +119,8 @@ def report(name, t, eta, scene, window, g=9.81):
                    mean_level_end_m=float(np.nanmean(eta[lv, last])) - swl)
         row["mean_level_drift_m"] = row["mean_level_end_m"] - row["mean_level_start_m"]
     cg = group_velocity(T, d, g)
-    x_g, x_p = scene["gauges"][lv]["x"], pad["x"]
-    arrive = float(pad.get("ramp_periods", 0)) * T + (x_g - x_p) / cg + 0.5 * T
+    x_g, x_p = scene.gauges[lv].x, pad.x
+    arrive = pad.ramp_periods * T + (x_g - x_p) / cg + 0.5 * T
     back = (2 * structure_x(scene) - x_p - x_g) / cg
     end = min(back, float(t[-1]) + 0.5 * (t[-1] - t[-2])) if t.size > 1 else arrive
     # whole periods after the wave has arrived, before the reflection is back and within

@@ -51,5 +51,5 @@ def test_a_local_cluster_gives_the_tables_of_the_threaded_scheduler(run_dirs):
     pd.testing.assert_frame_equal(on_cluster, summary, check_exact=True)
     pd.testing.assert_frame_equal(waves_on_cluster, waves, check_exact=True)
     assert window_on_cluster == window
-    assert list(summary["variant"]) == ["porous", "vertical", "sloping"]
+    assert list(summary["design"]) == ["porous", "vertical", "sloping"]
     assert summary["n_waves"].tolist() == [6, 6, 6] and len(waves) == 18

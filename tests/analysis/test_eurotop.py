@@ -6,6 +6,7 @@ import math
 import pytest
 
 from isph.analysis import eurotop
+from isph.scene import Scene
 
 H, T, RC = 0.105, 1.4, 0.02
 # √(g H³) = √(9.81 · 0.001157625) = √0.01135630 = 0.1065659 m²/s
@@ -68,13 +69,15 @@ def test_zero_freeboard_gives_the_formula_constants():
 
 
 def test_from_scene_reads_freeboard_wave_and_gravity():
-    scene = {"name": "s", "gravity": -9.81, "overtopping": {"x": 0.18, "z_min": 0.02},
-             "paddle": {"height": 0.105, "period": 1.4}}
+    # the sections a validated scene has (a Scene of these keys alone, not validated)
+    scene = Scene({"name": "s", "gravity": -9.81, "overtopping": {"x": 0.18, "z_min": 0.02},
+                   "paddle": {"height": 0.105, "period": 1.4}})
     assert eurotop.from_scene(scene, {"type": "vertical_wall"}) == \
         pytest.approx(3.137756e-3, rel=1e-6)
     assert math.isnan(eurotop.from_scene(scene, None))
-    with pytest.raises(ValueError, match="paddle"):
-        eurotop.from_scene({"name": "s", "overtopping": {"x": 0, "z_min": 0.02}},
+    with pytest.raises(ValueError, match="scene 's' has no paddle section"):
+        eurotop.from_scene(Scene({"name": "s", "gravity": -9.81,
+                                  "overtopping": {"x": 0, "z_min": 0.02}}),
                            {"type": "vertical_wall"})
 
 

@@ -5,21 +5,20 @@ import numpy as np
 import pandas as pd
 import pytest
 import xarray as xr
-import yaml
 from pathlib import Path
 
 from isph.analysis import figures
 from isph.analysis.overtopping import Window
 from isph.particles import ACTIVE, FLUID, LEFT_DOMAIN, OVERTOPPED, WALL
 
-VARIANTS = Path(__file__).parents[2] / "config" / "variants"
+DESIGN_DIR = Path(__file__).parents[2] / "config" / "designs"
 
 
 def scene(name):
     """A design's scene as the workflow writes it (its breakwater built)."""
     from isph.scene import load
 
-    return load(VARIANTS / f"{name}.yaml").data
+    return load(DESIGN_DIR / f"{name}.yaml")
 
 
 def test_still_water_crossing_of_the_designs():
@@ -67,11 +66,15 @@ def synthetic_particles(x_c=0.0, dx=0.02, peak=0.7):
                       coords={"time": t, "particle": np.arange(n)})
 
 
-def flat_scene():
-    return {"dx": 0.02, "domain": {"xmin": -3, "xmax": 1, "zmin": -0.5, "zmax": 1},
+def flat_scene(**extra):
+    """A Scene of the keys the figures read (not validated)."""
+    from isph.scene import Scene
+
+    data = {"dx": 0.02, "domain": {"xmin": -3, "xmax": 1, "zmin": -0.5, "zmax": 1},
             "solids": [{"polygon": [[0, -0.3], [0.2, -0.3], [0.2, 0.05], [0, 0.05]]}],
             "paddle": {"x": -2.5, "height": 0.1, "period": 1.4, "depth": 0.3},
             "overtopping": {"x": 0.2, "z_min": 0.05}}
+    return Scene(dict(data, **extra))
 
 
 def test_instants_are_the_peak_rate_and_the_highest_level_before_it():
@@ -108,7 +111,7 @@ def test_fluid_mask_leaves_out_walls_and_removed_particles():
 
 
 def test_choose_wave_takes_the_largest_summed_volume():
-    waves = pd.DataFrame({"variant": ["a", "a", "a", "b", "b", "b"], "wave": [1, 2, 3] * 2,
+    waves = pd.DataFrame({"design": ["a", "a", "a", "b", "b", "b"], "wave": [1, 2, 3] * 2,
                           "t_start_s": [1.0, 2.4, 3.8] * 2, "t_end_s": [2.4, 3.8, 5.2] * 2,
                           "volume_m2": [1, 5, 2, 2, 1, 2]})
     window = Window(1.0, 5.2, 3, 1.4, "test")
@@ -134,7 +137,7 @@ def test_field_figure_uses_the_given_colour_limits(tmp_path):
     parts = synthetic_particles()
     snaps = {k: figures.snapshot(parts, t) for k, t in (("interaction", 0.7),
                                                         ("overtopping", 1.0))}
-    sc = dict(flat_scene(), fluid={"rho0": 1000.0, "nu": 1e-6}, gravity=-9.81)
+    sc = flat_scene(fluid={"rho0": 1000.0, "nu": 1e-6}, gravity=-9.81)
     fig = figures.plot_field(snaps, "velocity", (0.0, 0.4), sc,
                              {"xmin": -1, "xmax": 0.5, "zmin": -0.3, "zmax": 0.3}, "test")
     colorbar = fig.axes[-1]

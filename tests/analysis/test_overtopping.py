@@ -33,11 +33,11 @@ def ramps(t, first_centre, volumes, width=0.2, period=T):
 
 
 def gauges_dataset(records):
-    """A dataset like isph.io.open_gauges gives: overtopping_volume(variant, time)."""
+    """A dataset like isph.io.open_gauges gives: overtopping_volume(design, time)."""
     t = next(iter(records.values()))[0]
     data = np.stack([v for _, v in records.values()])
-    return xr.Dataset({"overtopping_volume": (("variant", "time"), data)},
-                      coords={"variant": list(records), "time": t})
+    return xr.Dataset({"overtopping_volume": (("design", "time"), data)},
+                      coords={"design": list(records), "time": t})
 
 
 def three_designs():
@@ -105,7 +105,7 @@ def test_a_record_of_one_sample_is_refused_naming_it():
 def test_volumes_discharges_and_increases_are_exact():
     summary, waves, window = ot.analyse(gauges_dataset(three_designs()), T, "porous")
     assert window == ot.records_window(three_designs(), T)  # the one window of the records
-    rows = summary.set_index("variant")
+    rows = summary.set_index("design")
     # six events lie wholly inside the window (centres 5.205 … 12.205 s + lag, each
     # ±0.1 s, the last at 12.405 + 0.1 < 12.81 s); the 7th (13.6 s) is past the record
     assert rows.loc["porous", "overtopping_volume_m2"] == pytest.approx(6.0e-3, rel=1e-12)
@@ -118,7 +118,7 @@ def test_volumes_discharges_and_increases_are_exact():
     assert set(rows["window_start_s"]) == {window.start}
     assert rows.loc["vertical", "first_overtopping_s"] == pytest.approx(5.21)
     # per-wave volumes: one event in each of the six slots
-    per = waves[waves["variant"] == "vertical"]
+    per = waves[waves["design"] == "vertical"]
     assert list(per["wave"]) == [1, 2, 3, 4, 5, 6]
     np.testing.assert_allclose(per["volume_m2"], 1.55e-3, rtol=1e-12)
     assert per["t_end_s"].iloc[-1] == pytest.approx(12.81)
@@ -129,8 +129,8 @@ def test_per_wave_volumes_follow_growing_waves():
     vols = [1e-4 * (k + 1) for k in range(7)]
     data = gauges_dataset({"a": (t, ramps(t, 5.205, vols)), "b": (t, ramps(t, 5.205, vols))})
     summary, waves, _ = ot.analyse(data, T, "a")
-    np.testing.assert_allclose(waves[waves.variant == "a"]["volume_m2"], vols[:6], rtol=1e-12)
-    assert summary.set_index("variant").loc["b", "increase_pct"] == pytest.approx(0.0)
+    np.testing.assert_allclose(waves[waves.design == "a"]["volume_m2"], vols[:6], rtol=1e-12)
+    assert summary.set_index("design").loc["b", "increase_pct"] == pytest.approx(0.0)
 
 
 def test_volume_in_the_unfinished_last_period_is_not_counted():
@@ -208,10 +208,10 @@ def test_summary_table_has_the_spec_columns_and_references():
                                     "sloping": {"paper": 105, "liu": 100}},
         eurotop={"porous": ("armoured_crown_wall", 5.0e-3),
                  "vertical": ("vertical_wall", 3.0e-3), "sloping": (None, math.nan)})
-    for col in ("variant", "overtopping_volume_m2", "increase_pct", "paper_increase_pct",
+    for col in ("design", "overtopping_volume_m2", "increase_pct", "paper_increase_pct",
                 "liu_increase_pct", "eurotop_q_m2_s", "isph_q_m2_s"):
         assert col in table.columns
-    rows = table.set_index("variant")
+    rows = table.set_index("design")
     assert rows.loc["porous", "paper_increase_pct"] == 0.0
     assert rows.loc["sloping", "liu_increase_pct"] == 100.0
     assert rows.loc["vertical", "eurotop_increase_pct"] == pytest.approx(-40.0)
@@ -231,7 +231,7 @@ def test_summary_table_has_the_spec_columns_and_references():
 
 def test_open_mfdataset_of_netcdf_files(tmp_path):
     """The path the workflow takes: gauges.nc files on disk, opened with dask through
-    isph.io.open_gauges (xr.open_mfdataset), variant names from the scene_name attribute."""
+    isph.io.open_gauges (xr.open_mfdataset), design names from the scene_name attribute."""
     dirs = []
     for name, (t, v) in three_designs().items():
         d = tmp_path / name
@@ -244,7 +244,18 @@ def test_open_mfdataset_of_netcdf_files(tmp_path):
     gauges = open_gauges(dirs)
     assert gauges["overtopping_volume"].chunks is not None  # dask-backed
     summary, _, _ = ot.analyse(gauges, T, "porous")
-    rows = summary.set_index("variant")
+    rows = summary.set_index("design")
     assert list(rows.index) == ["porous", "vertical", "sloping"]
     assert rows.loc["sloping", "increase_pct"] == pytest.approx(105.0, abs=1e-9)
     assert isinstance(summary, pd.DataFrame)
+
+
+def test_the_spec_tables_carry_variant_beside_design():
+    """overtopping.csv and per_wave.csv: SPEC §5/§6 call the design column `variant`; it
+    stands right after `design`, the same names, and the rest keeps its order."""
+    table = pd.DataFrame({"design": ["porous", "vertical"], "repeat": [0, 0],
+                          "volume_m2": [0.01, 0.02]})
+    out = ot.with_spec_names(table)
+    assert list(out.columns) == ["design", "variant", "repeat", "volume_m2"]
+    assert list(out["variant"]) == ["porous", "vertical"]
+    assert list(table.columns) == ["design", "repeat", "volume_m2"]  # the input untouched

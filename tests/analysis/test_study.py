@@ -12,8 +12,9 @@ import xarray as xr
 
 from isph.analysis import convergence, figures, overtopping, study
 from isph.analysis.overtopping import Window
+from isph.sections import TimeStep
 
-TIME_STEP = {"cfl": 0.25, "force_factor": 0.25, "dt_max": 0.002}  # the scene defaults
+TIME_STEP = TimeStep(cfl=0.25, force_factor=0.25, dt_max=0.002, dt_min=1e-6)  # defaults
 
 
 def default_plan():
@@ -50,7 +51,7 @@ def test_each_case_replaces_its_scene_keys():
         "dx": 0.02, "pressure_solver": {"tolerance": 1e-8}}
     # 0.3 × 0.1 is 0.03 in the scene, not 0.030000000000000002
     c = study.plan([0.1, 0.2, 0.3], [0.3], [], 1e-6)[-1]
-    assert c.overrides({"cfl": 0.1, "force_factor": 0.1, "dt_max": 0.1})["time_step"] == {
+    assert c.overrides(TimeStep(0.1, 0.1, 0.1, 1e-6))["time_step"] == {
         "cfl": 0.03, "force_factor": 0.03, "dt_max": 0.03}
 
 

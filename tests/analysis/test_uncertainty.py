@@ -108,12 +108,12 @@ def test_summary_over_repeats_pools_their_waves():
         pooled_b.append(b[:6])
     summary, waves, window = ot.analyse(runs, T, "porous")
     assert window.n_waves == 6
-    rows = summary.set_index("variant")
+    rows = summary.set_index("design")
     assert (rows["n_repeats"] == 3).all()
     assert list(waves.columns) == list(ot.PER_WAVE_COLUMNS)
     assert len(waves) == 2 * 3 * 6 and set(waves["repeat"]) == {0, 1, 2}
     np.testing.assert_allclose(
-        waves[waves.variant == "vertical"]["volume_m2"], np.ravel(pooled_v), rtol=1e-9)
+        waves[waves.design == "vertical"]["volume_m2"], np.ravel(pooled_v), rtol=1e-9)
     # the volume is the mean over repeats of each repeat's window volume
     assert rows.loc["porous", "overtopping_volume_m2"] == pytest.approx(
         np.mean([np.sum(b) for b in pooled_b]), rel=1e-9)
@@ -125,7 +125,7 @@ def test_summary_over_repeats_pools_their_waves():
     assert low < rows.loc["porous", "overtopping_volume_m2"] < high
     table = ot.summary_table(summary, "porous", references={"vertical": {"paper": 55,
                                                                          "liu": 45}})
-    r = table.set_index("variant").loc["vertical"]
+    r = table.set_index("design").loc["vertical"]
     assert r["paper_inside_ci"] == (low_high_contains(r, 55.0))
     md = ot.to_markdown(table, window, "porous")
     text = ot.format_interval(r["increase_pct"], r["increase_ci_low_pct"],

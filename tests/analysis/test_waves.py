@@ -8,6 +8,7 @@ import pytest
 
 from isph.analysis import wave_report, waves
 from isph.analysis.overtopping import Window
+from isph.scene import Scene
 
 H, T, D = 0.105, 1.4, 0.28  # the paper's wave
 
@@ -55,7 +56,8 @@ def test_wavelength_between_two_gauges():
 
 
 def toe_scene():
-    return {"paddle": {"x": -5.12, "height": H, "period": T, "depth": D, "ramp_periods": 2},
+    """The keys of a scene the wave report reads (a dict; `Scene` of it, not validated)."""
+    return {"gravity": -9.81, "paddle": {"x": -5.12, "height": H, "period": T, "depth": D, "ramp_periods": 2},
             "fluid_regions": [{"box": [-5.12, -0.28, 0.0, 0.0]}],
             "solids": [{"polygon": [[0.0, -0.28], [0.18, -0.28], [0.18, 0.02], [0.0, 0.02]]}],
             "gauges": [{"name": "g-4.0", "x": -4.0, "group": "level"},
@@ -81,7 +83,7 @@ def test_report_separates_the_incident_and_reflected_waves_and_measures_the_leve
                       + 0.018 * np.cos(-k * x - omega * t + 1.1))
         else:
             eta[i] = gauge(ref, x, t) - 0.005 * np.clip((t - 5.5) / (5 * T), 0, 1)
-    row = wave_report.report("porous", t, eta, scene, window)
+    row = wave_report.report("porous", t, eta, Scene(scene), window)
     assert set(row) == set(wave_report.COLUMNS)
     assert row["incident_height_m"] == pytest.approx(0.09, rel=1e-6)
     assert row["reflected_height_m"] == pytest.approx(0.036, rel=1e-6)
@@ -104,7 +106,7 @@ def test_report_without_toe_gauges_leaves_the_incident_wave_empty():
     scene = toe_scene()
     scene["gauges"] = scene["gauges"][:1]
     t = np.arange(0.0, 13.0, 0.01)
-    row = wave_report.report("x", t, np.zeros((1, t.size)), scene,
+    row = wave_report.report("x", t, np.zeros((1, t.size)), Scene(scene),
                              Window(5.5, 12.5, 5, T, "fixed"))
     assert math.isnan(row["incident_height_m"]) and row["level_gauge"] == "g-4.0"
     assert row["mean_level_drift_m"] == 0.0

@@ -1,9 +1,9 @@
-"""The three breakwater designs of SPEC §3 (config/variants/) at dx = 0.02 m run 8 s
+"""The three breakwater designs of SPEC §3 (config/designs/) at dx = 0.02 m run 8 s
 stable, and the porous armour overtops less than the sloping wall.
 
 To fit the suite, the flume is shortened: the paddle stands at x = −2.6 m (1.24
 wavelengths from the wall) instead of −5.12 m, so that four waves reach the structure
-within the 8 s; everything else is the variant's file.
+within the 8 s; everything else is the design's file.
 
 The porous design against the bare caisson is not asserted here: in this short flume at
 this spacing the two overtop alike (porous 0.0216 and vertical 0.0192 m³/m at 8 s, 0.0356
@@ -23,12 +23,12 @@ from isph.simulation import Simulation
 
 from .recording import GaugeRecord
 
-VARIANTS = Path(__file__).parents[2] / "config" / "variants"
+DESIGN_DIR = Path(__file__).parents[2] / "config" / "designs"
 PADDLE_X = -2.6
 
 
 def shortened(name):
-    d = yaml.safe_load((VARIANTS / f"{name}.yaml").read_text())
+    d = yaml.safe_load((DESIGN_DIR / f"{name}.yaml").read_text())
     d.update(dx=0.02, duration=8.0, output_interval=8.0)
     x0 = d["domain"]["xmin"]
     d["domain"]["xmin"] = PADDLE_X - 0.2

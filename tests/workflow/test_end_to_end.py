@@ -71,9 +71,10 @@ def test_every_design_ran_with_the_test_preset(run):
 def test_the_table_agrees_with_the_gauge_records(run):
     wf, _, _ = run
     table = pd.read_csv(wf / "results/test/summary/overtopping.csv")
-    assert list(table.columns) == list(SUMMARY_COLUMNS)
-    assert list(table["variant"]) == DESIGNS
-    rows = table.set_index("variant")
+    # SPEC §5's name for the design column, `variant`, stands beside it with the same names
+    assert list(table.columns) == ["design", "variant"] + list(SUMMARY_COLUMNS)[1:]
+    assert list(table["design"]) == DESIGNS and list(table["variant"]) == DESIGNS
+    rows = table.set_index("design")
     t0, t1 = rows["window_start_s"].iloc[0], rows["window_end_s"].iloc[0]
     assert (rows["window_start_s"] == t0).all() and (rows["window_end_s"] == t1).all()
     # whole periods of T = 1.4 s within the 2 s of record, or what remains if none fits
@@ -100,16 +101,17 @@ def test_the_table_agrees_with_the_gauge_records(run):
     md = (wf / "results/test/summary/overtopping.md").read_text()
     assert md.count("\n| ") == 1 + len(DESIGNS) and "Analysis window" in md
     per_wave = pd.read_csv(wf / "results/test/summary/per_wave.csv")
-    assert list(per_wave.columns) == ["variant", "repeat", "wave", "t_start_s", "t_end_s",
-                                      "volume_m2"]
-    assert set(per_wave["variant"]) <= set(DESIGNS)
+    assert list(per_wave.columns) == ["design", "variant", "repeat", "wave", "t_start_s",
+                                      "t_end_s", "volume_m2"]
+    assert set(per_wave["design"]) <= set(DESIGNS)
+    assert (per_wave["variant"] == per_wave["design"]).all()
     assert len(per_wave) == len(DESIGNS) * REPEATS * n
     # the wave report: one row per design, Fenton's reference of the paddle's wave
     from isph.analysis import wave_report, waves
 
     report = pd.read_csv(wf / "results/test/summary/waves.csv")
     assert list(report.columns) == list(wave_report.COLUMNS)
-    assert list(report["variant"]) == DESIGNS
+    assert list(report["design"]) == DESIGNS
     assert (report["level_gauge"] == "g-4.0").all()
     ref = waves.fenton(0.105, 1.4, 0.28)
     np.testing.assert_allclose(report["fenton_first_harmonic_m"], ref.first_harmonic)
@@ -124,7 +126,7 @@ def test_every_figure_as_png_and_pdf(run):
         assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10_000, stem
         assert (folder / f"{stem}.pdf").read_bytes()[:5] == b"%PDF-", stem
     instants = pd.read_csv(folder / "instants.csv")
-    assert list(instants["variant"]) == DESIGNS
+    assert list(instants["design"]) == DESIGNS
     assert (instants["interaction_s"] <= instants["overtopping_s"]).all()
 
 

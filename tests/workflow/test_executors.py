@@ -83,10 +83,10 @@ def test_every_job_ran_as_a_separate_process_of_the_local_cluster(cluster_run):
 def test_the_cluster_run_gives_the_summary_of_its_gauge_records(cluster_run):
     wf, _, _ = cluster_run
     table = pd.read_csv(wf / SUMMARY)
-    assert list(table.columns) == list(SUMMARY_COLUMNS)
-    assert list(table["variant"]) == DESIGNS
+    assert list(table.columns) == ["design", "variant"] + list(SUMMARY_COLUMNS)[1:]
+    assert list(table["design"]) == DESIGNS and list(table["variant"]) == DESIGNS
     for _, row in table.iterrows():
-        run = wf / "results/test" / row["variant"] / "r0"
+        run = wf / "results/test" / row["design"] / "r0"
         assert yaml.safe_load((run / "scene.yaml").read_text())["duration"] == 1.0
         with open_dataset(run / "gauges.nc") as g:
             t, v = g.time.values, g.overtopping_volume.values

@@ -51,10 +51,10 @@ BAD_CONFIGS = [
     ({"baseline": "rubble"},
      "config: baseline: 'rubble' is not one of the designs (porous, vertical, sloping)"),
     ({"presets": {"paper": {"dx": "fine"}}},
-     "config: presets.paper applied to config/variants/porous.yaml: dx: 'fine' is not of "
+     "config: presets.paper applied to config/designs/porous.yaml: dx: 'fine' is not of "
      "type 'number'"),
     ({"presets": {"paper": {"dx": 0.01, "duration": -1}}},
-     "config: presets.paper applied to config/variants/porous.yaml: duration: -1 is less "
+     "config: presets.paper applied to config/designs/porous.yaml: duration: -1 is less "
      "than or equal to the minimum of 0"),
     ({"designs": ["porous", {"name": "vertical", "eurotop": {"type": "cliff"}}]},
      "config: designs[1].eurotop.type: 'cliff' is not one of"),
@@ -82,15 +82,15 @@ def test_a_missing_design_file_is_refused_naming_the_file(tmp_path):
     proc = snakemake("-n", "--cores", "2", "--configfile", str(path))
     assert proc.returncode != 0
     assert ("config: designs[2]: design 'rubble' has no scene file "
-            "config/variants/rubble.yaml") in proc.output, proc.output
+            "config/designs/rubble.yaml") in proc.output, proc.output
 
 
 def test_adding_a_design_is_a_scene_file_and_one_config_line(tmp_path):
     wf = workflow_copy(tmp_path / "wf")
-    scene = (wf / "config/variants/porous.yaml").read_text()
+    scene = (wf / "config/designs/porous.yaml").read_text()
     scene = scene.replace("name: porous", "name: rubble").replace(
         "drag_coefficient: 1.25", "drag_coefficient: 2.5")
-    (wf / "config/variants/rubble.yaml").write_text(scene)
+    (wf / "config/designs/rubble.yaml").write_text(scene)
     config = (wf / "config/config.yaml").read_text()
     last = [m for m in re.finditer(r"^  - \{name: .*\}\n", config, re.M)][-1]
     line = "  - {name: rubble, eurotop: {type: armoured_crown_wall, gamma_f: 0.55}}\n"

@@ -74,7 +74,7 @@ BAD_STUDY = [
     ({"study": {"tolerances": [0.5]}},
      "config: study.tolerances[0]: 0.5 is greater than the maximum of 0.1"),
     ({"study": {"time_step_factors": [0.5, 4.0]}},
-     "config: study.time_step_factors[1] (case dt4) applied to config/variants/porous.yaml "
+     "config: study.time_step_factors[1] (case dt4) applied to config/designs/porous.yaml "
      "with preset 'paper': time_step.cfl: 1.0 is greater than the maximum of 0.5"),
     ({"study": {"designs": ["porous", "rubble"]}},
      "config: study.designs[1]: 'rubble' is not one of the designs (porous, vertical, "

@@ -12,7 +12,7 @@ from snakemake.utils import validate
 from isph import scene as isph_scene
 from isph.analysis import eurotop
 
-VARIANT_DIR = Path("config/variants")
+DESIGN_DIR = Path("config/designs")
 SCENE_DIR = Path("config/scenes")
 
 
@@ -101,42 +101,42 @@ def repeats(preset):
 
 
 @cache
-def _variant_file(variant):
+def _design_file(design):
     """A design's scene file as read (cached: callers get copies through `merge`)."""
-    return yaml.safe_load((VARIANT_DIR / f"{variant}.yaml").read_text())
+    return yaml.safe_load((DESIGN_DIR / f"{design}.yaml").read_text())
 
 
-def design_data(variant, preset):
+def design_data(design, preset):
     """A design's scene file as a dict with the preset's scene keys applied (a copy)."""
-    return merge(_variant_file(variant), preset_overrides(preset))
+    return merge(_design_file(design), preset_overrides(preset))
 
 
-def named_scene(data, name, repeat, variant):
+def named_scene(data, name, repeat, design):
     """The validated scene of ``data`` named ``name`` (so that outputs are labelled by
     design or sweep point); repeat k > 0 has ``seed: k`` (its lattice perturbed,
     isph.particles.perturbed_lattice), repeat 0 is the scene as drawn."""
     data["name"] = name
     if int(repeat) > 0:
         data["seed"] = int(repeat)
-    return isph_scene.from_dict(data, source=str(VARIANT_DIR / f"{variant}.yaml"))
+    return isph_scene.from_dict(data, source=str(DESIGN_DIR / f"{design}.yaml"))
 
 
-def design_scene(variant, preset, extra=None, repeat=0):
+def design_scene(design, preset, extra=None, repeat=0):
     """The validated scene (isph.scene.Scene) of a design with a preset applied, and then
     the scene keys ``extra`` (a study case's), named for the design, with the repeat's
     seed (`named_scene`)."""
-    path = VARIANT_DIR / f"{variant}.yaml"
-    isph_scene.from_dict(_variant_file(variant), source=str(path))  # the file alone
-    return named_scene(merge(design_data(variant, preset), extra or {}), variant, repeat,
-                       variant)
+    path = DESIGN_DIR / f"{design}.yaml"
+    isph_scene.from_dict(_design_file(design), source=str(path))  # the file alone
+    return named_scene(merge(design_data(design, preset), extra or {}), design, repeat,
+                       design)
 
 
-def write_scene(variant, preset, out, log=None, extra=None, case=None, repeat=0):
+def write_scene(design, preset, out, log=None, extra=None, case=None, repeat=0):
     """Write the scene a simulation runs (design + preset [+ a study case's keys
     ``extra``] [+ the repeat's seed], defaults filled) to ``out``, and what was applied
     to ``log``."""
-    sc = design_scene(variant, preset, extra, repeat)
-    note = (f"design '{variant}' with preset '{preset}': {VARIANT_DIR}/{variant}.yaml with "
+    sc = design_scene(design, preset, extra, repeat)
+    note = (f"design '{design}' with preset '{preset}': {DESIGN_DIR}/{design}.yaml with "
             f"presets.{preset} = {preset_overrides(preset)} applied")
     if extra:
         note += f", then study case '{case}' = {extra}"
@@ -166,14 +166,14 @@ def check_config(cfg):
             config_error(f"presets.{name}.seed: the workflow sets each repeat's seed "
                          "(repeat k has seed k, repeat 0 none); use presets.NAME.repeats")
     for i, d in enumerate(DESIGNS):
-        path = VARIANT_DIR / f"{d['name']}.yaml"
+        path = DESIGN_DIR / f"{d['name']}.yaml"
         if not path.is_file():
             config_error(f"designs[{i}]: design '{d['name']}' has no scene file {path}")
         try:
             isph_scene.load(path)
         except isph_scene.SceneError as exc:
             config_error(f"designs[{i}]: {exc}")
-        if "seed" in _variant_file(d["name"]):
+        if "seed" in _design_file(d["name"]):
             config_error(f"designs[{i}]: {path} sets seed; the workflow sets each repeat's "
                          "seed (repeat k has seed k, repeat 0 none)")
         try:
@@ -183,7 +183,7 @@ def check_config(cfg):
         if d["eurotop"]:
             try:
                 eurotop.check_settings(d["eurotop"])
-                eurotop.from_scene(sc.data, d["eurotop"])
+                eurotop.from_scene(sc, d["eurotop"])
             except ValueError as exc:
                 config_error(f"designs[{i}].eurotop.{exc}")
 
@@ -202,7 +202,7 @@ def _alternatives(names):
 
 wildcard_constraints:
     preset=_alternatives(config["presets"]),
-    variant=_alternatives(DESIGN_NAMES),
+    design=_alternatives(DESIGN_NAMES),
     repeat=r"\d+",
 
 
@@ -272,9 +272,9 @@ def figure_outputs(keys):
     out = {}
     for key in keys:
         stem = FIGURE_STEMS[key]
-        kind, _, variant = key.partition("_")
+        kind, _, design = key.partition("_")
         caption, category = FIGURE_CAPTIONS[kind]
-        labels = {"figure": f"Fig. {int(stem[3:5])}", "design": variant or "all"}
+        labels = {"figure": f"Fig. {int(stem[3:5])}", "design": design or "all"}
         out[key] = report(f"results/{{preset}}/figures/{stem}.png",
                           caption=f"../report/{caption}", category=category, labels=labels)
         out[f"{key}_pdf"] = f"results/{{preset}}/figures/{stem}.pdf"

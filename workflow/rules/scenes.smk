@@ -6,15 +6,15 @@
 
 rule prepare_scene:
     input:
-        "config/variants/{variant}.yaml",
+        "config/designs/{design}.yaml",
     output:
-        "results/{preset}/{variant}/r{repeat}/scene.yaml",
+        "results/{preset}/{design}/r{repeat}/scene.yaml",
     params:
         overrides=lambda wc: preset_overrides(wc.preset),
     log:
-        "results/{preset}/{variant}/r{repeat}/prepare_scene.log",
+        "results/{preset}/{design}/r{repeat}/prepare_scene.log",
     run:
-        write_scene(wildcards.variant, wildcards.preset, output[0], log[0],
+        write_scene(wildcards.design, wildcards.preset, output[0], log[0],
                     repeat=int(wildcards.repeat))
 
 

@@ -3,12 +3,12 @@
 # the coarsest spacing over time-step factors and PPE tolerances; one simulation per case
 # and design with the `simulate` rule's script, threads and benchmark:
 #
-#   results/{preset}/study/{variant}/{case}/scene.yaml, particles.nc, gauges.nc,
+#   results/{preset}/study/{design}/{case}/scene.yaml, particles.nc, gauges.nc,
 #       simulate.log, benchmark.tsv    (case: dx0.02, dx0.015, dx0.01, dt0.5, tol1e-04 …)
 #   results/{preset}/study/speed_accuracy.csv, .md, convergence.csv, pareto.png, .pdf
 #
 # A case whose scene is exactly a preset's scene of the design (dx0.02 = quick, dx0.01 =
-# paper, with the default config) takes that run, results/{P}/{variant}/r0/, instead of running
+# paper, with the default config) takes that run, results/{P}/{design}/r0/, instead of running
 # it again (`study.reuse_runs`, on by default). The cases are planned by
 # isph.analysis.study.plan and checked in study_plan.smk, before any job: every case's
 # scene must be valid, a bad entry stops with one line naming its key.
@@ -28,30 +28,30 @@ rule study:
 
 rule prepare_study_scene:
     input:
-        "config/variants/{variant}.yaml",
+        "config/designs/{design}.yaml",
     output:
-        "results/{preset}/study/{variant}/{case}/scene.yaml",
+        "results/{preset}/study/{design}/{case}/scene.yaml",
     wildcard_constraints:
         case=STUDY_CASE_PATTERN,
     params:
-        overrides=lambda wc: study_overrides(wc.preset, wc.variant, wc.case),
+        overrides=lambda wc: study_overrides(wc.preset, wc.design, wc.case),
     log:
-        "results/{preset}/study/{variant}/{case}/prepare_scene.log",
+        "results/{preset}/study/{design}/{case}/prepare_scene.log",
     run:
-        write_scene(wildcards.variant, wildcards.preset, output[0], log[0],
+        write_scene(wildcards.design, wildcards.preset, output[0], log[0],
                     extra=params.overrides, case=wildcards.case)
 
 
 use rule simulate as simulate_study with:
     input:
-        scene="results/{preset}/study/{variant}/{case}/scene.yaml",
+        scene="results/{preset}/study/{design}/{case}/scene.yaml",
     output:
-        particles="results/{preset}/study/{variant}/{case}/particles.nc",
-        gauges="results/{preset}/study/{variant}/{case}/gauges.nc",
+        particles="results/{preset}/study/{design}/{case}/particles.nc",
+        gauges="results/{preset}/study/{design}/{case}/gauges.nc",
     log:
-        "results/{preset}/study/{variant}/{case}/simulate.log",
+        "results/{preset}/study/{design}/{case}/simulate.log",
     benchmark:
-        "results/{preset}/study/{variant}/{case}/benchmark.tsv"
+        "results/{preset}/study/{design}/{case}/benchmark.tsv"
     wildcard_constraints:
         case=STUDY_CASE_PATTERN,
 

@@ -24,7 +24,7 @@ def study_cases(preset):
         config_error(f"study.designs: {STUDY['designs']} must include the baseline "
                      f"'{config['baseline']}' (the increases are over it)")
     base = {d: design_scene(d, preset) for d in STUDY["designs"]}
-    tolerances = {d: sc.data["pressure_solver"]["tolerance"] for d, sc in base.items()}
+    tolerances = {d: sc.pressure_solver.tolerance for d, sc in base.items()}
     if len(set(tolerances.values())) != 1:
         config_error(f"study.designs: the designs' pressure_solver.tolerance differ "
                      f"({tolerances}) with preset '{preset}'; the study needs one")
@@ -36,33 +36,33 @@ def study_cases(preset):
     for case in cases:
         for d in STUDY["designs"]:
             try:
-                design_scene(d, preset, case.overrides(base[d].data["time_step"]))
+                design_scene(d, preset, case.overrides(base[d].time_step))
             except isph_scene.SceneError as exc:
                 config_error(f"study.{case.source} (case {case.name}) applied to "
-                             f"{VARIANT_DIR}/{d}.yaml with preset '{preset}': {exc}")
+                             f"{DESIGN_DIR}/{d}.yaml with preset '{preset}': {exc}")
     return {c.name: c for c in cases}
 
 
-def study_overrides(preset, variant, case):
+def study_overrides(preset, design, case):
     """The scene keys study case ``case`` replaces in the design's preset scene."""
-    base = design_scene(variant, preset)
-    return study_cases(preset)[case].overrides(base.data["time_step"])
+    base = design_scene(design, preset)
+    return study_cases(preset)[case].overrides(base.time_step)
 
 
 @cache
-def study_run_dir(preset, variant, case):
-    """The folder of the run of ``case`` and design ``variant``: a preset's own run of the
+def study_run_dir(preset, design, case):
+    """The folder of the run of ``case`` and design ``design``: a preset's own run of the
     design when its scene is exactly the case's (and `study.reuse_runs`), else
-    results/{preset}/study/{variant}/{case}."""
+    results/{preset}/study/{design}/{case}."""
     if STUDY["reuse_runs"]:
-        scene = design_scene(variant, preset, study_overrides(preset, variant, case)).data
+        scene = design_scene(design, preset, study_overrides(preset, design, case)).data
         for other in [preset] + [p for p in config["presets"] if p != preset]:
             try:
-                if design_scene(variant, other).data == scene:
-                    return f"results/{other}/{variant}/r0"
+                if design_scene(design, other).data == scene:
+                    return f"results/{other}/{design}/r0"
             except isph_scene.SceneError:
                 continue
-    return f"results/{preset}/study/{variant}/{case}"
+    return f"results/{preset}/study/{design}/{case}"
 
 
 def study_runs(preset):

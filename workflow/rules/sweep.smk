@@ -27,7 +27,7 @@ rule sweep:
 
 rule prepare_sweep_scene:
     input:
-        lambda wc: f"config/variants/{sweep_point(wc.preset, wc.sweep, wc.point).design}.yaml",
+        lambda wc: f"config/designs/{sweep_point(wc.preset, wc.sweep, wc.point).design}.yaml",
     output:
         "results/{preset}/sweeps/{sweep}/{point}/r{repeat}/scene.yaml",
     params:

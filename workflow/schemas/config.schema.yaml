@@ -30,7 +30,7 @@ $defs:
       gamma_beta: {$ref: "#/$defs/coefficient"}
       gamma_v: {$ref: "#/$defs/coefficient"}
   design:
-    description: a design, config/variants/NAME.yaml; either the name alone or a mapping
+    description: a design, config/designs/NAME.yaml; either the name alone or a mapping
     if: {type: string}
     then: {$ref: "#/$defs/name"}
     else:

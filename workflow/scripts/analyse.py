@@ -10,8 +10,8 @@ import sys
 from pathlib import Path
 
 import pandas as pd
-import yaml
 
+from isph import scene as isph_scene
 from isph.analysis import eurotop, overtopping, scheduler, wave_report
 from isph.io import open_dataset, open_gauges
 
@@ -20,7 +20,7 @@ log = logging.getLogger("analyse")
 
 def common_period(scenes):
     """The wave period T (s) of the designs' paddles, which must agree."""
-    periods = {name: sc["paddle"]["period"] for name, sc in scenes.items()}
+    periods = {name: sc.paddle.period for name, sc in scenes.items()}
     if len(set(periods.values())) != 1:
         sys.exit(f"analyse: the designs' wave periods differ ({periods}); a comparison "
                  "needs the same wave")
@@ -38,7 +38,7 @@ def main():
                    for i, name in enumerate(names) for k in range(n_rep)}
     scene_files = {(name, k): snakemake.input.scenes[i * n_rep + k]
                    for i, name in enumerate(names) for k in range(n_rep)}
-    scenes = {name: yaml.safe_load(Path(scene_files[name, 0]).read_text()) for name in names}
+    scenes = {name: isph_scene.load(scene_files[name, 0]) for name in names}
     period = common_period(scenes)
     settings = snakemake.params.analysis
     with scheduler.compute_with(snakemake.params.scheduler, snakemake.threads) as client:
@@ -57,11 +57,13 @@ def main():
                  for d in designs}
     table = overtopping.summary_table(isph, snakemake.params.baseline, references, estimates)
     order = {name: i for i, name in enumerate(names)}
-    table = table.sort_values("variant", key=lambda s: s.map(order)).reset_index(drop=True)
-    waves = waves.sort_values(["variant", "repeat", "wave"], key=lambda s: s.map(order)
-                              if s.name == "variant" else s).reset_index(drop=True)
-    table.to_csv(snakemake.output.csv, index=False, float_format="%.10g")
-    waves.to_csv(snakemake.output.per_wave, index=False, float_format="%.10g")
+    table = table.sort_values("design", key=lambda s: s.map(order)).reset_index(drop=True)
+    waves = waves.sort_values(["design", "repeat", "wave"], key=lambda s: s.map(order)
+                              if s.name == "design" else s).reset_index(drop=True)
+    overtopping.with_spec_names(table).to_csv(snakemake.output.csv, index=False,
+                                              float_format="%.10g")
+    overtopping.with_spec_names(waves).to_csv(snakemake.output.per_wave, index=False,
+                                              float_format="%.10g")
     incident = []
     for name in names:
         with open_dataset(gauge_files[name, 0]) as ds:
@@ -74,12 +76,12 @@ def main():
         table, window, snakemake.params.baseline, title=f"Overtopping, preset {preset}"))
     for _, row in table.iterrows():
         log.info("%s: V = %.4g m2 [%.4g, %.4g], q = %.4g m2/s, increase %.4g %% [%.4g, "
-                 "%.4g]", row["variant"], row["overtopping_volume_m2"],
+                 "%.4g]", row["design"], row["overtopping_volume_m2"],
                  row["volume_ci_low_m2"], row["volume_ci_high_m2"], row["isph_q_m2_s"],
                  row["increase_pct"], row["increase_ci_low_pct"], row["increase_ci_high_pct"])
     for row in incident:
         log.info("%s: incident first harmonic %.4g m (Fenton %.4g), K_r %.3g, mean level "
-                 "drift %.4g m", row["variant"], row["incident_height_m"],
+                 "drift %.4g m", row["design"], row["incident_height_m"],
                  row["fenton_first_harmonic_m"], row["reflection_coefficient"],
                  row["mean_level_drift_m"])
 

@@ -2,13 +2,12 @@
 
 from pathlib import Path
 
-import yaml
-
+from isph import scene as isph_scene
 from isph.analysis import figures
 
 
 def main():
-    scenes = {name: yaml.safe_load(Path(p).read_text())
+    scenes = {name: isph_scene.load(p)
               for name, p in zip(snakemake.params.names, snakemake.input.scenes)}
     fig = figures.plot_setups(scenes, snakemake.params.window)
     figures.save(fig, snakemake.output.setups, dpi=snakemake.params.dpi)

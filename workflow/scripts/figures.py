@@ -3,12 +3,11 @@ overtopping history, the gauge and probe records and the incident wave against F
 of all designs of a preset (isph.analysis.figures)."""
 
 import logging
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
-import yaml
 
+from isph import scene as isph_scene
 from isph.analysis import figures
 from isph.analysis.overtopping import Window
 from isph.io import open_dataset
@@ -20,7 +19,7 @@ def load_inputs(names):
     """Scenes, particles (dask-backed), gauges, the summary, the per-wave table and the
     wave report; time in float seconds (isph.io.open_dataset)."""
     inp = snakemake.input
-    scenes = {n: yaml.safe_load(Path(f).read_text()) for n, f in zip(names, inp.scenes)}
+    scenes = {n: isph_scene.load(f) for n, f in zip(names, inp.scenes)}
     particles = {n: open_dataset(f, chunks={}) for n, f in zip(names, inp.particles)}
     gauges = {n: open_dataset(f).load() for n, f in zip(names, inp.gauges)}
     return (scenes, particles, gauges, pd.read_csv(inp.summary), pd.read_csv(inp.per_wave),
@@ -37,14 +36,14 @@ def field_figures(names, scenes, particles, records, wave):
         snaps[n] = {key: figures.snapshot(particles[n], instants[n][key])
                     for key in ("interaction", "overtopping")}
         log.info("%s: %s", n, instants[n])
-    pd.DataFrame([{"variant": n, "wave_start_s": wave[0], "wave_end_s": wave[1],
+    pd.DataFrame([{"design": n, "wave_start_s": wave[0], "wave_end_s": wave[1],
                    "interaction_s": instants[n]["interaction"],
                    "overtopping_s": instants[n]["overtopping"],
                    "overtopped": instants[n]["overtopped"]} for n in names]
                  ).to_csv(snakemake.output.instants, index=False, float_format="%.6g")
     for kind in p.kinds:
-        values = [figures.field_values(snap, kind, scenes[n]["fluid"]["rho0"],
-                                       scenes[n]["gravity"], scenes[n]["fluid"]["nu"])
+        values = [figures.field_values(snap, kind, scenes[n].rho0, scenes[n].gravity,
+                                       scenes[n].nu)
                   for n in names for snap in snaps[n].values()]
         limits = figures.colour_limits(values, kind)
         log.info("%s colour limits: %s", kind, limits)
@@ -64,7 +63,7 @@ def main():
     first = summary.iloc[0]
     window = Window(start=float(first["window_start_s"]), end=float(first["window_end_s"]),
                     n_waves=int(first["n_waves"]),
-                    period=float(scenes[p.baseline]["paddle"]["period"]),
+                    period=scenes[p.baseline].paddle.period,
                     rule="from the summary")
     records = {n: (gauges[n]["time"].values,
                    np.nan_to_num(gauges[n]["overtopping_volume"].values)) for n in names}
@@ -74,10 +73,10 @@ def main():
     figures.save(figures.plot_overtopping(records, summary, waves, window, p.baseline),
                  snakemake.output.overtopping, dpi=p.dpi)
     figures.save(figures.plot_gauges(gauges), snakemake.output.gauges, dpi=p.dpi)
-    fluid = scenes[p.baseline]["fluid"]
-    figures.save(figures.plot_probes(gauges, fluid["rho0"], scenes[p.baseline]["gravity"]),
+    base = scenes[p.baseline]
+    figures.save(figures.plot_probes(gauges, base.rho0, base.gravity),
                  snakemake.output.probes, dpi=p.dpi)
-    reports = {row["variant"]: row for row in report.to_dict("records")}
+    reports = {row["design"]: row for row in report.to_dict("records")}
     figures.save(figures.plot_incident_wave(gauges, scenes, reports),
                  snakemake.output.incident, dpi=p.dpi)
     log.info("done")

@@ -21,14 +21,14 @@ CURVE_POINTS = 41
 
 
 def repeat_dataset(names, files):
-    """One repeat's overtopping records as a dataset with a ``variant`` dimension named by
+    """One repeat's overtopping records as a dataset with a ``design`` dimension named by
     point (a point may take its design's own run, whose scene has the design's name)."""
     parts = []
     for name, path in zip(names, files):
         with open_dataset(path) as ds:
             v = ds["overtopping_volume"].load()
-        parts.append(v.expand_dims(variant=[name]))
-    return xr.concat(parts, dim="variant", join="outer").to_dataset(name="overtopping_volume")
+        parts.append(v.expand_dims(design=[name]))
+    return xr.concat(parts, dim="design", join="outer").to_dataset(name="overtopping_volume")
 
 
 def eurotop_curve(spec, design_scene, settings, window_length):
@@ -47,7 +47,7 @@ def eurotop_curve(spec, design_scene, settings, window_length):
         isph_sweep.set_path(data, key, float(x))
         data["dx"] = 0.04
         sc = isph_scene.from_dict(data)
-        vol.append(eurotop.from_scene(sc.data, settings) * window_length)
+        vol.append(eurotop.from_scene(sc, settings) * window_length)
     return xs, np.array(vol)
 
 
@@ -63,9 +63,9 @@ def main():
     # inputs are run by run, each with its repeats r0 … r{n_rep-1}
     gauges = [[snakemake.input.gauges[i * n_rep + k] for i in range(len(runs))]
               for k in range(n_rep)]
-    scenes = {r["point"]: yaml.safe_load(Path(snakemake.input.scenes[i * n_rep]).read_text())
+    scenes = {r["point"]: isph_scene.load(snakemake.input.scenes[i * n_rep])
               for i, r in enumerate(runs)}
-    periods = {n: sc["paddle"]["period"] for n, sc in scenes.items()}
+    periods = {n: sc.paddle.period for n, sc in scenes.items()}
     if len(set(periods.values())) != 1:
         sys.exit(f"sweep {name}: the runs' wave periods differ ({periods})")
     period = next(iter(periods.values()))
