@@ -15,7 +15,7 @@ body; a particle deeper than dx has got past both. Fluid that leaves the domain 
 (an open end, spray over the top), unless its step ran that deep through a body on the way
 out. A body thinner than 2 dx has no such depth, and there the check sees nothing.
 
-The guards only read the state; they never change it.
+The guards never change the particles; they only read them (and time themselves).
 """
 
 import time

@@ -330,7 +330,7 @@ def open_run(out_dir):
     return (particles.assign_coords(design=name), gauges.assign_coords(design=name))
 
 
-def _with_variant(ds):
+def _with_design(ds):
     name = ds.attrs.get("scene_name") or Path(ds.encoding.get("source", "run")).parent.name
     return ds.expand_dims(design=[name])
 
@@ -346,5 +346,5 @@ def open_gauges(out_dirs, **kwargs):
     kwargs.setdefault("decode_times", False)
     paths = [Path(d) / "gauges.nc" for d in out_dirs]
     return xr.open_mfdataset(paths, combine="nested", concat_dim="design",
-                             preprocess=_with_variant, data_vars="minimal", coords="minimal",
+                             preprocess=_with_design, data_vars="minimal", coords="minimal",
                              compat="override", join="outer", **kwargs)

@@ -255,6 +255,22 @@ class Scene:
         return float(self.data["duration"])
 
     @property
+    def output_interval(self):
+        """Time between snapshots, s."""
+        return float(self.data["output_interval"])
+
+    @property
+    def gauge_interval(self):
+        """Time between gauge and probe samples, s."""
+        return float(self.data["gauge_interval"])
+
+    @property
+    def checkpoint_interval(self):
+        """Simulated time between checkpoints (s), or None: every few minutes of wall time."""
+        value = self.data.get("checkpoint_interval")
+        return float(value) if value else None
+
+    @property
     def rho0(self):
         """Reference density ρ0, kg/m³."""
         return self.fluid.rho0

@@ -11,11 +11,15 @@ from typing import Optional
 def build(cls, data, **renamed):
     """A ``cls`` from the dict ``data`` (a section with its defaults filled): each field
     from the key of its name, or from the key ``renamed[field]``; a field's type converts
-    the value (None stays None where the field is optional)."""
+    the value. A key missing for an optional field gives None; for any other field it is
+    an error naming the key (a section not filled by `isph.scene`)."""
     values = {}
     for f in fields(cls):
-        v = data.get(renamed.get(f.name, f.name))
+        key = renamed.get(f.name, f.name)
+        v = data.get(key)
         kind = f.type
+        if v is None and kind not in (Optional[float], Optional[str]):
+            raise KeyError(f"{cls.__name__}: the key {key!r} is missing")
         if v is not None and kind in (float, int, bool, str):
             v = kind(v)
         elif v is not None and kind == Optional[float]:
@@ -48,7 +52,7 @@ class TimeStep:
 class PressureSolver:
     """The pressure Poisson solve (`isph.pressure_poisson`): ``method``, the relative
     ``tolerance``, ``max_iterations``, the weight of the density-invariant source
-    ``density_weight`` and the pressure ``gradient`` (``renormalised`` or ``paper``)."""
+    ``density_weight`` and the pressure ``gradient`` (``renormalised`` or ``symmetric``)."""
 
     method: str
     tolerance: float

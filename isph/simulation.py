@@ -48,7 +48,7 @@ class Simulation:
         self.cfl = ts.cfl
         self.force_factor = ts.force_factor
         self.dt_max = ts.dt_max
-        self.clock = Clock(next_checkpoint=float(scene.data.get("checkpoint_interval") or 0.0))
+        self.clock = Clock(next_checkpoint=scene.checkpoint_interval or 0.0)
         self.stable_dt_now = self.dt_max  # s, the stable step the current step was cut from
         self.guards = Guards(scene, self.particles, ts.dt_min)
         self.parts = step_parts.from_scene(scene, self.particles)
@@ -169,9 +169,8 @@ class Simulation:
         the scene sets one, else every ``checkpoint_wall_s`` seconds of wall time.
         """
         sc, c = self.scene, self.clock
-        out_every = float(sc.data["output_interval"])
-        gauge_every = float(sc.data["gauge_interval"])
-        ckpt_every = sc.data.get("checkpoint_interval")
+        out_every, gauge_every = sc.output_interval, sc.gauge_interval
+        ckpt_every = sc.checkpoint_interval
         bar = Progress(sc.duration, self.progress)
         t_wall0 = time.perf_counter()
         wall_before = c.wall_time_s
@@ -200,7 +199,7 @@ class Simulation:
                         checkpoint(self)
                         last_ckpt_wall = time.perf_counter()
                         if ckpt_every:
-                            c.next_checkpoint = next_multiple(c.t, float(ckpt_every))
+                            c.next_checkpoint = next_multiple(c.t, ckpt_every)
                 dt = self.stable_dt_now = self.next_dt()
                 # land exactly on the next scheduled sample, so that records of different
                 # runs share their time coordinate: the steps up to it are made equal
@@ -229,6 +228,8 @@ class Simulation:
         st = {f"particles_{k}": getattr(P, k) for k in self.STATE_ARRAYS}
         st.update(mass=P.mass, n_total=P.n_total, **self.clock.state(),
                   **self.stepper.state())
+        # what a scene without an overtopping line keeps all the same (one set of keys)
+        st.update(landed=np.empty(0, np.int64), last_gauge_volume=0.0, last_gauge_t=0.0)
         for part in self.parts:
             st.update(part.state())
         return st

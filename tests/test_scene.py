@@ -160,3 +160,6 @@ def test_the_typed_sections_carry_the_schemas_defaults(tank_scene):
     assert sc.probes[0].z == 0.1
     with pytest.raises(dataclasses.FrozenInstanceError):
         sc.fluid.rho0 = 1025.0
+    # a section not filled by the loader is refused, naming the missing key
+    with pytest.raises(KeyError, match="Fluid: the key 'nu' is missing"):
+        sections.build(sections.Fluid, {"rho0": 1000.0})

@@ -1,5 +1,6 @@
-"""The paper's figures from the runs of several designs (matplotlib, no pyplot: every figure
-is a `matplotlib.figure.Figure` drawn with the Agg canvas, so nothing needs a display).
+"""Every figure: the paper's from the runs of several designs, the study's and the sweeps'
+(matplotlib, no pyplot: every figure is a `matplotlib.figure.Figure` drawn with the Agg
+canvas, so nothing needs a display). Scenes are `isph.scene.Scene` objects.
 
 - `plot_setups`: Fig. 1, the set-up of each design drawn from its scene (solids, porous
   zone, still water, paddle, gauges, probes, the overtopping line).
@@ -423,9 +424,10 @@ def plot_gauges(gauges):
     return fig
 
 
-def plot_probes(gauges, rho0=1000.0, g=9.81):
+def plot_probes(gauges, rho0, g):
     """Pressure head p/(ρ0 g) (m) at each probe (rows, by index) for every design; each
-    design's probe name is in the legend."""
+    design's probe name is in the legend. ``rho0``: kg/m³; ``g``: m/s² (its sign is not
+    used)."""
     names = list(gauges)
     colours = design_colours(names)
     n = max([1] + [ds.sizes.get("probe", 0) for ds in gauges.values()])

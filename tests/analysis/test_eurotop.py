@@ -70,14 +70,17 @@ def test_zero_freeboard_gives_the_formula_constants():
 
 def test_from_scene_reads_freeboard_wave_and_gravity():
     # the sections a validated scene has (a Scene of these keys alone, not validated)
-    scene = Scene({"name": "s", "gravity": -9.81, "overtopping": {"x": 0.18, "z_min": 0.02},
-                   "paddle": {"height": 0.105, "period": 1.4}})
+    scene = Scene({"name": "s", "gravity": -9.81,
+                   "overtopping": {"x": 0.18, "z_min": 0.02, "return": "none"},
+                   "paddle": {"x": -5.12, "height": 0.105, "period": 1.4, "depth": 0.28,
+                              "stroke": None, "ramp_periods": 2.0, "absorbing": False,
+                              "order": 2}})
     assert eurotop.from_scene(scene, {"type": "vertical_wall"}) == \
         pytest.approx(3.137756e-3, rel=1e-6)
     assert math.isnan(eurotop.from_scene(scene, None))
     with pytest.raises(ValueError, match="scene 's' has no paddle section"):
         eurotop.from_scene(Scene({"name": "s", "gravity": -9.81,
-                                  "overtopping": {"x": 0, "z_min": 0.02}}),
+                                  "overtopping": {"x": 0, "z_min": 0.02, "return": "none"}}),
                            {"type": "vertical_wall"})
 
 

@@ -72,8 +72,9 @@ def flat_scene(**extra):
 
     data = {"dx": 0.02, "domain": {"xmin": -3, "xmax": 1, "zmin": -0.5, "zmax": 1},
             "solids": [{"polygon": [[0, -0.3], [0.2, -0.3], [0.2, 0.05], [0, 0.05]]}],
-            "paddle": {"x": -2.5, "height": 0.1, "period": 1.4, "depth": 0.3},
-            "overtopping": {"x": 0.2, "z_min": 0.05}}
+            "paddle": {"x": -2.5, "height": 0.1, "period": 1.4, "depth": 0.3, "stroke": None,
+                       "ramp_periods": 2.0, "absorbing": False, "order": 2},
+            "overtopping": {"x": 0.2, "z_min": 0.05, "return": "none"}}
     return Scene(dict(data, **extra))
 
 

@@ -57,7 +57,9 @@ def test_wavelength_between_two_gauges():
 
 def toe_scene():
     """The keys of a scene the wave report reads (a dict; `Scene` of it, not validated)."""
-    return {"gravity": -9.81, "paddle": {"x": -5.12, "height": H, "period": T, "depth": D, "ramp_periods": 2},
+    return {"gravity": -9.81, "paddle": {"x": -5.12, "height": H, "period": T, "depth": D,
+                                         "stroke": None, "ramp_periods": 2,
+                                         "absorbing": False, "order": 2},
             "fluid_regions": [{"box": [-5.12, -0.28, 0.0, 0.0]}],
             "solids": [{"polygon": [[0.0, -0.28], [0.18, -0.28], [0.18, 0.02], [0.0, 0.02]]}],
             "gauges": [{"name": "g-4.0", "x": -4.0, "group": "level"},

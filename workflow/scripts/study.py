@@ -10,8 +10,7 @@ import logging
 import sys
 from pathlib import Path
 
-import yaml
-
+from isph import scene as isph_scene
 from isph.analysis import figures, overtopping, study
 
 log = logging.getLogger("study")
@@ -24,8 +23,7 @@ def main():
     inp = snakemake.input
     cases = [study.Case(**c) for c in p.cases]
     keys = [(r["case"], r["design"]) for r in p.runs]
-    periods = {key: yaml.safe_load(Path(f).read_text())["paddle"]["period"]
-               for key, f in zip(keys, inp.scenes)}
+    periods = {key: isph_scene.load(f).paddle.period for key, f in zip(keys, inp.scenes)}
     if len(set(periods.values())) != 1:
         sys.exit(f"study: the runs' wave periods differ ({periods}); the study needs one wave")
     period = next(iter(periods.values()))

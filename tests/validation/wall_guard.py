@@ -1,0 +1,78 @@
+"""Where and how much the no-penetration guard acts in a design's flume.
+
+The shortened flume of `tests/physics/test_designs.py` (paddle 2.6 m from the wall,
+dx = 0.02 m) with one design, run for ``duration`` s. Every correction of the guard
+(`isph.boundaries.no_penetration`, which the projection step calls last) is recorded: the
+particle, where it was, how far it was put back and whether it was on the free surface.
+Prints the count (it equals the run's `wall_guard_corrections`), how many distinct
+particles it concerned, the depth of the corrections (percentiles, mm), the share on the
+free surface, on the structure and at the paddle, the main direction of the push, and the
+count per second of simulated time.
+
+    python -m tests.validation.wall_guard [design] [duration_s]
+
+(design: porous, vertical or sloping, default sloping; duration default 6 s.)
+"""
+
+import copy
+import sys
+
+import numpy as np
+
+from isph import boundaries, integrator
+from isph import scene as scene_mod
+from isph.simulation import Simulation
+from tests.physics.test_designs import shortened
+
+
+def run(design, duration):
+    d = copy.deepcopy(shortened(design).data)
+    d.update(duration=duration, output_interval=duration)
+    sim = Simulation(scene_mod.from_dict(d), progress=False)
+    guard = boundaries.no_penetration
+    rows = []  # (t, id, x, z, push_x, push_z, on the free surface)
+
+    def observed(x, z, u, w, fluid, front, nx, nz, u_wall, w_wall, start, index, gap):
+        x0, z0 = x.copy(), z.copy()
+        n = guard(x, z, u, w, fluid, front, nx, nz, u_wall, w_wall, start, index, gap)
+        moved = np.flatnonzero((x != x0) | (z != z0))
+        P = sim.particles
+        for a in moved:  # the flags of the step's detection are those of the last step
+            free = bool(sim.stepper.free[a]) if a < sim.stepper.free.size else False
+            rows.append((sim.t, P.ids[a], x0[a], z0[a], x[a] - x0[a], z[a] - z0[a], free))
+        return n
+
+    integrator.boundaries.no_penetration = observed
+    try:
+        sim.run(None)
+    finally:
+        integrator.boundaries.no_penetration = guard
+    return sim, np.array(rows, dtype=float).reshape(-1, 7)
+
+
+def main(design="sloping", duration=6.0):
+    sim, r = run(design, duration)
+    meta = sim.metadata()
+    print(f"{design}, {duration:g} s at dx = {sim.scene.dx} m: {len(r)} corrections "
+          f"(wall_guard_corrections {meta['wall_guard_corrections']}), "
+          f"{len(np.unique(r[:, 1])) if len(r) else 0} distinct particles")
+    if not len(r):
+        return
+    t, _, x, z, px, pz, free = r.T
+    push = np.hypot(px, pz) * 1000.0
+    print("  depth put back (mm), 50/90/99/100 %: "
+          + ", ".join(f"{v:.3f}" for v in np.percentile(push, [50, 90, 99, 100])))
+    pad = sim.paddle.x0 if sim.paddle else -np.inf
+    structure = x > sim.scene.overtopping.x - 1.0 if sim.scene.overtopping else x > np.inf
+    print(f"  on the free surface {np.mean(free == 1):.0%}; within 1 m of the overtopping "
+          f"line {np.mean(structure):.0%}; within 0.2 m of the paddle's rest position "
+          f"{np.mean(np.abs(x - pad) < 0.2):.0%}")
+    print(f"  pushed mostly up {np.mean(pz > np.abs(px)):.0%}, landward "
+          f"{np.mean(px > np.abs(pz)):.0%}, seaward {np.mean(-px > np.abs(pz)):.0%}")
+    per_s = np.histogram(t, np.arange(0.0, duration + 1.0, 1.0))[0]
+    print("  per second of simulated time: " + " ".join(str(n) for n in per_s))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "sloping",
+         float(sys.argv[2]) if len(sys.argv) > 2 else 6.0)
