@@ -30,7 +30,7 @@ def no_penetration(x, z, u, w, fluid, front, nx, nz, u_wall, w_wall, start, inde
     """Last-resort guard at solid faces, in place: a fluid particle closer than ``gap``
     (m) to the plane of a front wall particle b (along b's outward normal n_b) is put
     back at that distance, and its velocity towards the wall relative to the wall is
-    removed. Returns the number of particles corrected.
+    removed. Returns, per particle, 1 where it was corrected and 0 elsewhere.
 
     The pressure keeps fluid off the walls; this only catches what the pressure misses
     at coarse resolution and high speed (spray striking a wall), so that no particle
@@ -63,7 +63,7 @@ def no_penetration(x, z, u, w, fluid, front, nx, nz, u_wall, w_wall, start, inde
                     u[a] -= vn * nx[b]
                     w[a] -= vn * nz[b]
                 hit[a] = 1
-    return hit.sum()
+    return hit
 
 
 @njit(cache=True, parallel=True)

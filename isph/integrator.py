@@ -119,7 +119,9 @@ class ProjectionStep:
         self.last_solve = pressure_poisson.SolveStats()
         self.free = np.zeros(particles.n, bool)
         self.a_max = 0.0
-        self.wall_hits = 0  # corrections made by the no-penetration guard
+        self.wall_hits = 0  # corrections made by the no-penetration guard (particle-steps)
+        # by particle id: corrected at least once (how many particles the guard concerns)
+        self.wall_guarded = np.zeros(particles.n_total, bool)
         self.refresh_density()
 
     def particles_removed(self, keep):
@@ -137,6 +139,7 @@ class ProjectionStep:
         acceleration (m/s², for the next Δt), the free-surface flags, the guard's count
         and the stage timers."""
         return {"a_max": self.a_max, "free": self.free, "wall_hits": self.wall_hits,
+                "wall_guarded": self.wall_guarded,
                 "timer_names": np.array(list(self.timers), dtype=str),
                 "timer_values": np.array(list(self.timers.values()), dtype=float)}
 
@@ -145,6 +148,9 @@ class ProjectionStep:
         self.a_max = float(st["a_max"])
         self.free = np.array(st["free"], dtype=bool)
         self.wall_hits = int(st["wall_hits"])
+        guarded = st.get("wall_guarded")  # absent from checkpoints of earlier versions
+        self.wall_guarded = (np.array(guarded, dtype=bool) if guarded is not None
+                             else np.zeros_like(self.wall_guarded))
         self.timers.clear()
         for name, value in zip(st["timer_names"], st["timer_values"]):
             self.timers[str(name)] = float(value)
@@ -323,9 +329,12 @@ class ProjectionStep:
             T.add("shifting", time.perf_counter() - t0)
 
         t0 = time.perf_counter()
-        self.wall_hits += boundaries.no_penetration(
+        hit = boundaries.no_penetration(
             x_new, z_new, u_new, w_new, fluid, P.ppe_wall, P.nx, P.nz, u_new, w_new, start, index,
             0.5 * self.dx)
+        guarded = hit > 0
+        self.wall_hits += int(np.count_nonzero(guarded))
+        self.wall_guarded[P.ids[guarded]] = True
         T.add("correction", time.perf_counter() - t0)
 
         P.x, P.z, P.u, P.w, P.p, P.rho = x_new, z_new, u_new, w_new, p_new, rho_star

@@ -262,6 +262,7 @@ class Simulation:
             "particles_overtopped": 0,
             "overtopping_volume_m2": 0.0,
             "wall_guard_corrections": int(self.stepper.wall_hits),
+            "wall_guard_particles": int(np.count_nonzero(self.stepper.wall_guarded)),
             "overtopping_return": "none",
             "particles_landed": 0,
             "particles_returned": 0,

@@ -1,4 +1,4 @@
-"""The guard against fluid going through a wall (`Simulation._guard`): a fluid particle
+"""The guard against fluid going through a wall (`isph.guards`): a fluid particle
 more than dx inside a solid or the paddle's column, or one whose step out of the domain
 crossed a body, stops the run with `InstabilityError` naming the step, time, particle,
 position and body; fluid near a face, in a porous zone or leaving through an open end
@@ -92,3 +92,25 @@ def test_fluid_thrown_through_the_bed_and_out_of_the_domain_is_not_just_removed(
     with pytest.raises(InstabilityError, match=r"^step 1, .* left the domain at .* through "
                                                r"solids\[0\]: its step from"):
         sim.run()
+
+
+def test_the_no_penetration_guard_counts_corrections_and_particles(tank_scene):
+    """One fluid particle of a still tank's bottom row lowered 0.7 dx, to 0.2 dx inside
+    the bed's face: the guard puts it back to the face and no other particle; `wall_guard_corrections` counts each step it does so,
+    `wall_guard_particles` the one particle (by id, over the steps)."""
+    sim = Simulation(scene_mod.from_dict(tank_scene(width=0.5, depth=0.2, dx=DX)),
+                     progress=False)
+    P = sim.particles
+    fluid = np.flatnonzero(P.kind == FLUID)
+    i = fluid[np.argmin(np.abs(P.x[fluid] - 0.25) + P.z[fluid])]  # bottom row, mid-tank
+    pid = int(P.ids[i])
+    P.z[i] -= 0.7 * DX  # the bed's face is z = 0; the particle rested at dx/2 above it
+    for _ in range(3):
+        sim.advance(1e-3)
+    meta = sim.metadata()
+    assert meta["wall_guard_particles"] == 1
+    assert 1 <= meta["wall_guard_corrections"] <= 3
+    assert np.flatnonzero(sim.stepper.wall_guarded).tolist() == [pid]
+    j = int(np.flatnonzero(P.ids == pid)[0])
+    assert P.z[j] >= -1e-9  # at or outside the guard's plane: the face, dx/2 off the
+    # first layer of wall particles

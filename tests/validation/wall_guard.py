@@ -5,7 +5,7 @@ dx = 0.02 m) with one design, run for ``duration`` s. Every correction of the gu
 (`isph.boundaries.no_penetration`, which the projection step calls last) is recorded: the
 particle, where it was, how far it was put back and whether it was on the free surface.
 Prints the count (it equals the run's `wall_guard_corrections`), how many distinct
-particles it concerned, the depth of the corrections (percentiles, mm), the share on the
+particles it concerned (the run's `wall_guard_particles`), the depth of the corrections (percentiles, mm), the share on the
 free surface, on the structure and at the paddle, the main direction of the push, and the
 count per second of simulated time.
 
@@ -55,7 +55,8 @@ def main(design="sloping", duration=6.0):
     meta = sim.metadata()
     print(f"{design}, {duration:g} s at dx = {sim.scene.dx} m: {len(r)} corrections "
           f"(wall_guard_corrections {meta['wall_guard_corrections']}), "
-          f"{len(np.unique(r[:, 1])) if len(r) else 0} distinct particles")
+          f"{len(np.unique(r[:, 1])) if len(r) else 0} distinct particles "
+          f"(wall_guard_particles {meta['wall_guard_particles']})")
     if not len(r):
         return
     t, _, x, z, px, pz, free = r.T
