@@ -24,15 +24,22 @@ def detect(div_r, rho, rho0, divergence_threshold=1.5, density_threshold=0.0):
     return free
 
 
+# n_z above which a wall face counts as a bed (cos 40°)
+BED_NZ = 0.766
+
+
 @njit(cache=True, parallel=True)
-def walls_at_surface_level(is_wall, fluid_free, z, start, index, tolerance):
+def walls_at_surface_level(is_wall, fluid_free, z, nz, start, index, tolerance):
     """True for wall particles level with or above a neighbouring free-surface fluid
     particle (z_wall ≥ z_surface − tolerance): at the waterline of a wall the pressure
-    is atmospheric, and a wall pressure there would push the surface off the wall."""
+    is atmospheric, and a wall pressure there would push the surface off the wall.
+    A face that looks up (outward normal n_z > `BED_NZ`: a bed, a crest, a slope of up to
+    about 40°) has no waterline: water on it lies on top of it, a film or a run-up
+    tongue, and the wall's pressure is what holds that water up."""
     n = z.shape[0]
     out = np.zeros(n, np.bool_)
     for a in prange(n):
-        if not is_wall[a]:
+        if not is_wall[a] or nz[a] > BED_NZ:
             continue
         for k in range(start[a], start[a + 1]):
             b = index[k]
