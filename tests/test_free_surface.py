@@ -59,3 +59,32 @@ def test_the_fluid_at_the_waterline_is_on_the_free_surface():
     assert counted[corner] < 1.45
     # below the waterline the wall still counts: the fluid beside it stays interior
     assert counted[below] > 1.9
+
+
+def test_a_waterline_is_on_a_wall_that_stands_not_on_a_bed():
+    """Wall particles level with a free-surface fluid particle beside them are atmospheric
+    at a vertical wall's waterline; a bed (normal up) under a film of one row of fluid,
+    whose particles rest on it and sink a little, has no waterline: it stays wet."""
+    # a vertical wall: the column of the waterline example, normals horizontal
+    x, z, fluid, nz, pairs = waterline()
+    free = fluid & np.isclose(z, 0.27)  # the top row is the surface
+    at = free_surface.walls_at_surface_level(~fluid, free, z, nz, pairs.start, pairs.index,
+                                             0.5 * DX)
+    front = ~fluid & np.isclose(x, -0.01)
+    # level with the surface row (0.27) and a spacing above, within its kernel's reach
+    assert np.all(at[front & (z > 0.26) & (z < 0.30)]) and not np.any(at[front & (z < 0.24)])
+    # a bed: three layers under a film, the film sunk to the bed's face (z = 0)
+    bx, bz = np.meshgrid(np.arange(0.0, 0.4, DX), [-0.05, -0.03, -0.01])
+    fx = np.arange(0.0, 0.4, DX)
+    x = np.concatenate([bx.ravel(), fx])
+    z = np.concatenate([bz.ravel(), np.zeros(fx.size)])
+    fluid = np.concatenate([np.zeros(bx.size, bool), np.ones(fx.size, bool)])
+    pairs = kernel_pairs(x, z, np.ones(x.size, bool), 2 * H, H)
+    up = np.where(fluid, 0.0, 1.0)
+    bed = free_surface.walls_at_surface_level(~fluid, fluid, z, up, pairs.start,
+                                              pairs.index, 0.5 * DX)
+    assert not np.any(bed)
+    # the same layers taken for a wall that stands (normals sideways) would be atmospheric
+    side = free_surface.walls_at_surface_level(~fluid, fluid, z, np.zeros(x.size),
+                                               pairs.start, pairs.index, 0.5 * DX)
+    assert np.all(side[~fluid & np.isclose(z, -0.01)])
