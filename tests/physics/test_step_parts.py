@@ -12,7 +12,8 @@ from isph import scene as scene_mod
 from isph import step_parts
 from isph.clock import Clock, next_multiple
 from isph.simulation import Simulation
-from tests.physics.test_designs import shortened
+
+from .test_designs import shortened
 
 
 def test_the_clock_counts_steps_and_lands_on_a_schedule():
