@@ -226,6 +226,21 @@ def _inside_any(x, z, polygons):
     return any(bool(points_in_polygon(np.array([x]), np.array([z]), p)[0]) for p in polygons)
 
 
+def _typed(cls, key, optional=False, items=False, **renamed):
+    """A cached property of `Scene`: its section ``key`` as a ``cls`` (`isph.sections`),
+    built once; ``optional``: None where the scene has no such section; ``items``: a list
+    section, a tuple of ``cls`` (empty where absent). ``renamed``: field = scene key."""
+    def typed(self):
+        if items:
+            return tuple(sections.build(cls, item) for item in self.data.get(key, []))
+        data = self.data.get(key) if optional else self.data[key]
+        return sections.build(cls, data, **renamed) if data else None
+
+    typed.__doc__ = f"The scene's ``{key}`` as `sections.{cls.__name__}`" + (
+        " (a tuple)." if items else ", or None where absent." if optional else ".")
+    return cached_property(typed)
+
+
 @dataclass(frozen=True)
 class Scene:
     """A validated scene. Lengths in m, times in s, densities in kg/m³.
@@ -308,50 +323,17 @@ class Scene:
         return max(box[3] for box in self.fluid_regions)
 
     # --- the typed sections (`isph.sections`), built once ---
-    @cached_property
-    def fluid(self):
-        return sections.build(sections.Fluid, self.data["fluid"])
-
-    @cached_property
-    def time_step(self):
-        return sections.build(sections.TimeStep, self.data["time_step"])
-
-    @cached_property
-    def pressure_solver(self):
-        return sections.build(sections.PressureSolver, self.data["pressure_solver"])
-
-    @cached_property
-    def free_surface(self):
-        return sections.build(sections.FreeSurface, self.data["free_surface"])
-
-    @cached_property
-    def shifting(self):
-        return sections.build(sections.Shifting, self.data["shifting"])
-
-    @cached_property
-    def physics(self):
-        return sections.build(sections.Physics, self.data["physics"])
-
-    @cached_property
-    def paddle(self):
-        """The `sections.PaddleSection`, or None for a scene without a paddle."""
-        pad = self.data.get("paddle")
-        return sections.build(sections.PaddleSection, pad) if pad else None
-
-    @cached_property
-    def overtopping(self):
-        """The `sections.OvertoppingSection`, or None for a scene without the line."""
-        ot = self.data.get("overtopping")
-        return (sections.build(sections.OvertoppingSection, ot, return_mode="return")
-                if ot else None)
-
-    @cached_property
-    def gauges(self):
-        return tuple(sections.build(sections.Gauge, g) for g in self.data.get("gauges", []))
-
-    @cached_property
-    def probes(self):
-        return tuple(sections.build(sections.Probe, p) for p in self.data.get("probes", []))
+    fluid = _typed(sections.Fluid, "fluid")
+    time_step = _typed(sections.TimeStep, "time_step")
+    pressure_solver = _typed(sections.PressureSolver, "pressure_solver")
+    free_surface = _typed(sections.FreeSurface, "free_surface")
+    shifting = _typed(sections.Shifting, "shifting")
+    physics = _typed(sections.Physics, "physics")
+    paddle = _typed(sections.PaddleSection, "paddle", optional=True)
+    overtopping = _typed(sections.OvertoppingSection, "overtopping", optional=True,
+                         return_mode="return")
+    gauges = _typed(sections.Gauge, "gauges", items=True)
+    probes = _typed(sections.Probe, "probes", items=True)
 
     def section(self, key):
         """A copy of one section of the scene (dict or list), defaults filled."""

@@ -30,24 +30,24 @@ def run(design, duration):
     d.update(duration=duration, output_interval=duration)
     sim = Simulation(scene_mod.from_dict(d), progress=False)
     guard = boundaries.no_penetration
-    rows = []  # (t, id, x, z, push_x, push_z, on the free surface)
+    rows = []  # per step: (t, id, x, z, push_x, push_z, on the free surface) per correction
 
     def observed(x, z, u, w, fluid, front, nx, nz, u_wall, w_wall, start, index, gap):
         x0, z0 = x.copy(), z.copy()
-        n = guard(x, z, u, w, fluid, front, nx, nz, u_wall, w_wall, start, index, gap)
-        moved = np.flatnonzero((x != x0) | (z != z0))
-        P = sim.particles
-        for a in moved:  # the flags of the step's detection are those of the last step
-            free = bool(sim.stepper.free[a]) if a < sim.stepper.free.size else False
-            rows.append((sim.t, P.ids[a], x0[a], z0[a], x[a] - x0[a], z[a] - z0[a], free))
-        return n
+        hit = guard(x, z, u, w, fluid, front, nx, nz, u_wall, w_wall, start, index, gap)
+        a = np.flatnonzero(hit)
+        # the step's free-surface flags are set after the guard: these are the last step's
+        free = sim.stepper.free[a].astype(float)
+        rows.append(np.column_stack([np.full(a.size, sim.t), sim.particles.ids[a], x0[a],
+                                     z0[a], x[a] - x0[a], z[a] - z0[a], free]))
+        return hit
 
     integrator.boundaries.no_penetration = observed
     try:
         sim.run(None)
     finally:
         integrator.boundaries.no_penetration = guard
-    return sim, np.array(rows, dtype=float).reshape(-1, 7)
+    return sim, np.concatenate(rows) if rows else np.zeros((0, 7))
 
 
 def main(design="sloping", duration=6.0):
