@@ -55,9 +55,10 @@ def bandwidth(indptr, indices, agg):
 
 @njit(cache=True)
 def coarse_matrix(indptr, indices, data, agg, n_cells, band):
-    """A_c = R A Rᵀ in lower banded storage, ``ab[d, j] = A_c[j + d, j]``; empty cells get
-    a unit diagonal."""
-    ab = np.zeros((band + 1, n_cells))
+    """A_c = R A Rᵀ in lower banded storage by columns, ``ab[j, d] = A_c[j + d, j]``
+    (each column's band contiguous, for the factor and the solves); empty cells get a
+    unit diagonal."""
+    ab = np.zeros((n_cells, band + 1))
     used = np.zeros(n_cells, np.bool_)
     for i in range(agg.shape[0]):
         ci = agg[i]
@@ -65,50 +66,52 @@ def coarse_matrix(indptr, indices, data, agg, n_cells, band):
         for k in range(indptr[i], indptr[i + 1]):
             cj = agg[indices[k]]
             if ci >= cj:
-                ab[ci - cj, cj] += data[k]
+                ab[cj, ci - cj] += data[k]
     for c in range(n_cells):
         if not used[c]:
-            ab[0, c] = 1.0
+            ab[c, 0] = 1.0
     return ab
 
 
 @njit(cache=True)
 def cholesky_banded(ab):
-    """In place: the lower banded matrix ``ab`` becomes its Cholesky factor L (A = L Lᵀ).
-    Returns False, with ``ab`` spoilt, if a pivot is not positive."""
-    band = ab.shape[0] - 1
-    n = ab.shape[1]
+    """In place: the lower banded matrix ``ab`` (``ab[j, d] = A[j + d, j]``) becomes its
+    Cholesky factor L (A = L Lᵀ), column by column, each column's update of the columns
+    to its right read and written contiguously. Returns False, with ``ab`` spoilt, if a
+    pivot is not positive."""
+    n = ab.shape[0]
+    band = ab.shape[1] - 1
     for j in range(n):
-        s = ab[0, j]
-        for k in range(max(0, j - band), j):
-            s -= ab[j - k, k] * ab[j - k, k]
+        s = ab[j, 0]
         if not s > 0.0:
             return False
         d = math.sqrt(s)
-        ab[0, j] = d
-        for i in range(j + 1, min(n, j + band + 1)):
-            s = ab[i - j, j]
-            for k in range(max(0, i - band), j):
-                s -= ab[i - k, k] * ab[j - k, k]
-            ab[i - j, j] = s / d
+        ab[j, 0] = d
+        reach = min(band, n - 1 - j)
+        for p in range(1, reach + 1):
+            ab[j, p] /= d
+        for p in range(1, reach + 1):
+            lp = ab[j, p]
+            for q in range(p, reach + 1):
+                ab[j + p, q - p] -= ab[j, q] * lp
     return True
 
 
 @njit(cache=True)
 def solve_banded(factor, y):
     """In place: y ← (L Lᵀ)⁻¹ y with L from `cholesky_banded`."""
-    band = factor.shape[0] - 1
-    n = factor.shape[1]
-    for i in range(n):
+    n = factor.shape[0]
+    band = factor.shape[1] - 1
+    for j in range(n):  # L v = y, column by column
+        yj = y[j] / factor[j, 0]
+        y[j] = yj
+        for p in range(1, min(band, n - 1 - j) + 1):
+            y[j + p] -= factor[j, p] * yj
+    for i in range(n - 1, -1, -1):  # Lᵀ y = v
         s = y[i]
-        for k in range(max(0, i - band), i):
-            s -= factor[i - k, k] * y[k]
-        y[i] = s / factor[0, i]
-    for i in range(n - 1, -1, -1):
-        s = y[i]
-        for k in range(i + 1, min(n, i + band + 1)):
-            s -= factor[k - i, i] * y[k]
-        y[i] = s / factor[0, i]
+        for p in range(1, min(band, n - 1 - i) + 1):
+            s -= factor[i, p] * y[i + p]
+        y[i] = s / factor[i, 0]
 
 
 def build(indptr, indices, data, x, z, cell, budget=8.0):

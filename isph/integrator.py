@@ -321,7 +321,9 @@ class ProjectionStep:
 
         if self.shifting:
             t0 = time.perf_counter()
-            dxs, dzs = shifting.shift(x_new, z_new, u_new, w_new, start, index, self.volume,
+            # the concentration gradient at r*, where the lists were found (the two
+            # positions differ by ½ Δt² |a|: `isph.physics.shifting`)
+            dxs, dzs = shifting.shift(xs, zs, u_new, w_new, pairs, self.volume,
                                       self.h, self.dx, dt, self.shift_coefficient,
                                       self.shift_max, fluid, free)
             x_new += dxs

@@ -218,70 +218,113 @@ class SolveStats:
         self.converged = True
 
 
-@njit(cache=True)
+# the vectors of conjugate gradients are cut into blocks of this many entries: each
+# block's partial dot product is summed by one thread and the partials are added in
+# block order, so the iterates are the same bits whatever the number of threads
+BLOCK = 512
+
+
+@njit(cache=True, inline="always")
+def _block_range(j, m):
+    return j * BLOCK, min(m, (j + 1) * BLOCK)
+
+
+@njit(cache=True, parallel=True)
 def _pcg(indptr, indices, data, inv_diag, agg, factor, b, x0, tolerance, max_iterations):
     """Preconditioned conjugate gradients on a CSR matrix, warm-started from x0; stops
     once |r| ≤ tolerance |b| (the recursively updated residual, as scipy's cg does).
 
     The preconditioner is Jacobi, M⁻¹ r = D⁻¹ r (``inv_diag`` = 1/diag A), plus, where
-    ``factor`` has columns, the coarse-grid correction Rᵀ A_c⁻¹ R r of `coarse_grid`
-    (``agg``: the cell of each unknown, ``factor``: A_c's banded Cholesky factor).
+    ``factor`` has rows, the coarse-grid correction Rᵀ A_c⁻¹ R r of `coarse_grid`
+    (``agg``: the cell of each unknown, ``factor``: A_c's banded Cholesky factor; the
+    coarse solve is serial, the rest runs on the threads in blocks of `BLOCK` rows whose
+    partial sums are added in block order: the same result on any number of threads).
     ``indices`` unsigned (a view of the CSR's column indices): numba then skips the
     negative-index check on every gather, which made the product 2× slower than scipy's.
     Returns (x, iterations, converged).
     """
     m = b.shape[0]
-    n_cells = factor.shape[1]
+    n_cells = factor.shape[0]
+    nb = (m + BLOCK - 1) // BLOCK
     x = x0.copy()
     r = np.empty(m)
     zr = np.empty(m)
     p = np.zeros(m)
     q = np.empty(m)
     rc = np.empty(n_cells)
+    part = np.empty(nb)
+    part2 = np.empty(nb)
+    for j in prange(nb):
+        i0, i1 = _block_range(j, m)
+        sb = 0.0
+        sr = 0.0
+        for i in range(i0, i1):
+            s = 0.0
+            for k in range(indptr[i], indptr[i + 1]):
+                s += data[k] * x[indices[k]]
+            r[i] = b[i] - s
+            sb += b[i] * b[i]
+            sr += r[i] * r[i]
+        part[j] = sb
+        part2[j] = sr
     bb = 0.0
     rr = 0.0
-    for i in range(m):
-        s = 0.0
-        for k in range(indptr[i], indptr[i + 1]):
-            s += data[k] * x[indices[k]]
-        r[i] = b[i] - s
-        bb += b[i] * b[i]
-        rr += r[i] * r[i]
+    for j in range(nb):
+        bb += part[j]
+        rr += part2[j]
     limit = tolerance * tolerance * bb
     rz = 0.0
     iterations = 0
     while rr > limit and iterations < max_iterations:
-        for i in range(m):  # z = M⁻¹ r
-            zr[i] = inv_diag[i] * r[i]
-        if n_cells > 0:
+        if n_cells > 0:  # coarse correction: rc = A_c⁻¹ R r
             rc[:] = 0.0
             for i in range(m):
                 rc[agg[i]] += r[i]
             coarse_grid.solve_banded(factor, rc)
-            for i in range(m):
-                zr[i] += rc[agg[i]]
+        for j in prange(nb):  # z = M⁻¹ r and r·z
+            i0, i1 = _block_range(j, m)
+            s = 0.0
+            for i in range(i0, i1):
+                zi = inv_diag[i] * r[i]
+                if n_cells > 0:
+                    zi += rc[agg[i]]
+                zr[i] = zi
+                s += r[i] * zi
+            part[j] = s
         rz_new = 0.0
-        for i in range(m):
-            rz_new += r[i] * zr[i]
+        for j in range(nb):
+            rz_new += part[j]
         beta = rz_new / rz if iterations > 0 else 0.0
         rz = rz_new
-        pq = 0.0
-        for i in range(m):
+        for i in prange(m):
             p[i] = zr[i] + beta * p[i]
-        for i in range(m):
-            s = 0.0
-            for k in range(indptr[i], indptr[i + 1]):
-                s += data[k] * p[indices[k]]
-            q[i] = s
-            pq += p[i] * s
+        for j in prange(nb):  # q = A p and p·q
+            i0, i1 = _block_range(j, m)
+            sp_ = 0.0
+            for i in range(i0, i1):
+                s = 0.0
+                for k in range(indptr[i], indptr[i + 1]):
+                    s += data[k] * p[indices[k]]
+                q[i] = s
+                sp_ += p[i] * s
+            part[j] = sp_
+        pq = 0.0
+        for j in range(nb):
+            pq += part[j]
         if not pq > 0.0:  # not positive definite along p: stop, reported as not converged
             break
         alpha = rz / pq
+        for j in prange(nb):
+            i0, i1 = _block_range(j, m)
+            s = 0.0
+            for i in range(i0, i1):
+                x[i] += alpha * p[i]
+                r[i] -= alpha * q[i]
+                s += r[i] * r[i]
+            part[j] = s
         rr = 0.0
-        for i in range(m):
-            x[i] += alpha * p[i]
-            r[i] -= alpha * q[i]
-            rr += r[i] * r[i]
+        for j in range(nb):
+            rr += part[j]
         iterations += 1
     return x, iterations, not rr > limit
 
@@ -323,7 +366,7 @@ def solve(A, b, x0, tolerance=1e-6, max_iterations=1000, method="cg",
         inv = 1.0 / A.diagonal()
         unsigned = np.uint32 if A.indices.dtype == np.int32 else np.uint64
         indptr, indices = A.indptr.view(unsigned), A.indices.view(unsigned)
-        agg, factor = np.zeros(0, np.int64), np.zeros((1, 0))
+        agg, factor = np.zeros(0, np.int64), np.zeros((0, 1))
         if method == "two_level":
             if positions is None or cell is None:
                 raise ValueError("pressure_solver.method two_level needs the unknowns' "

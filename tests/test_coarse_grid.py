@@ -15,7 +15,7 @@ def random_spd_csr(n, seed):
 
 
 def test_coarse_matrix_is_r_a_rt():
-    """A_c = R A Rᵀ for R the 0/1 map of unknowns to cells, in lower banded storage."""
+    """A_c = R A Rᵀ for R the 0/1 map of unknowns to cells, in lower banded storage by columns."""
     rng = np.random.default_rng(1)
     n = 120
     A = random_spd_csr(n, 2)
@@ -30,7 +30,7 @@ def test_coarse_matrix_is_r_a_rt():
     ab = coarse_grid.coarse_matrix(A.indptr.view(u32), A.indices.view(u32), A.data, agg,
                                    n_cells, band)
     for d in range(band + 1):
-        assert np.allclose(ab[d, :n_cells - d], np.diag(dense, -d), rtol=0, atol=1e-12)
+        assert np.allclose(ab[:n_cells - d, d], np.diag(dense, -d), rtol=0, atol=1e-12)
     assert np.abs(np.tril(dense, -band - 1)).max() == 0.0  # nothing outside the band
 
 
@@ -52,15 +52,15 @@ def test_banded_cholesky_solves_like_dense():
         v = rng.uniform(-1, 1, n - d)
         M += np.diag(v, -d) + (np.diag(v, d) if d else 0)
     M += np.eye(n) * (np.abs(M).sum(axis=1).max() + 1.0)  # diagonally dominant: SPD
-    ab = np.zeros((band + 1, n))
+    ab = np.zeros((n, band + 1))
     for d in range(band + 1):
-        ab[d, :n - d] = np.diag(M, -d)
+        ab[:n - d, d] = np.diag(M, -d)
     assert coarse_grid.cholesky_banded(ab)
     y = rng.normal(size=n)
     want = np.linalg.solve(M, y)
     coarse_grid.solve_banded(ab, y)
     assert np.allclose(y, want, rtol=1e-12, atol=1e-12)
     # a matrix that is not positive definite is reported, not factored
-    bad = np.zeros((2, 3))
-    bad[0] = [1.0, -1.0, 1.0]
+    bad = np.zeros((3, 2))
+    bad[:, 0] = [1.0, -1.0, 1.0]
     assert not coarse_grid.cholesky_banded(bad)
