@@ -37,28 +37,38 @@ DEPTH, PERIOD, AMPLITUDE, DX = 0.28, 1.0, 0.01, 0.02
 PERIODS = 3
 
 
-def standing_wave(gradient):
-    """(t, W(t)/(aω)) of the tank's mode over three periods, sampled every step."""
+def standing_wave_simulation(gradient="renormalised", dx=DX, periods=PERIODS,
+                             amplitude=AMPLITUDE, **sections):
+    """The tank of one wavelength with the mode's potential-flow velocity set: returns
+    (Simulation, k in 1/m, aω in m/s). ``sections``: scene sections to add (e.g.
+    ``free_surface={...}``). ``tests.validation.waterline`` runs it longer."""
     k = wavenumber(PERIOD, DEPTH)
     length = 2 * math.pi / k
     omega = 2 * math.pi / PERIOD
-    t3 = 3 * DX
+    t3 = 3 * dx
     scene = scene_mod.from_dict({
-        "name": "standing_wave", "dx": DX, "duration": PERIODS * PERIOD,
-        "output_interval": PERIODS * PERIOD,
+        "name": "standing_wave", "dx": dx, "duration": periods * PERIOD,
+        "output_interval": periods * PERIOD,
         "domain": {"xmin": -t3, "xmax": length + t3, "zmin": -t3, "zmax": 0.6},
         "fluid_regions": [{"box": [0.0, 0.0, length, DEPTH]}],
         "solids": [{"polygon": [[-t3, -t3], [length + t3, -t3], [length + t3, 0.55],
                                 [length, 0.55], [length, 0.0], [0.0, 0.0], [0.0, 0.55],
                                 [-t3, 0.55]]}],
         "pressure_solver": {"gradient": gradient},
+        **sections,
     })
     sim = Simulation(scene, progress=False)
     P = sim.particles
     f = P.kind == FLUID
-    peak = AMPLITUDE * omega
+    peak = amplitude * omega
     P.u[f] = -peak * np.cosh(k * P.z[f]) / np.sinh(k * DEPTH) * np.sin(k * P.x[f])
     P.w[f] = peak * np.sinh(k * P.z[f]) / np.sinh(k * DEPTH) * np.cos(k * P.x[f])
+    return sim, k, peak
+
+
+def standing_wave(gradient):
+    """(t, W(t)/(aω)) of the tank's mode over three periods, sampled every step."""
+    sim, k, peak = standing_wave_simulation(gradient)
     samples = []
     step = sim.stepper.step
 

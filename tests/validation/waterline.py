@@ -1,0 +1,78 @@
+"""Does fluid leave the surface at a wall's waterline? The standing wave, run long.
+
+The tank of `tests/physics/test_standing_wave.py` (one wavelength, T = 1 s, d = 0.28 m,
+walls at both ends, the mode's potential flow at t = 0), run for ``periods`` periods at
+spacing ``dx`` with amplitude ``amplitude``. After every step each fluid particle's
+nearest fluid neighbour is found; a particle **has left the surface** when that neighbour
+is farther than 1.5 dx (on the fluid's lattice it is dx away, in a compressed surface
+less). Prints, for the whole tank and for the strips within 3 dx of either wall: the first
+time a particle left, how many particle-steps and distinct particles were detached, the
+fastest fluid particle over the run against the wave's orbital speed aω, and the no-
+penetration guard's corrections.
+
+    python -m tests.validation.waterline [dx] [periods] [amplitude]
+
+(defaults 0.02 m, 8 periods, 0.01 m). About 16 s at dx = 0.02 m, 4 min at 0.01 m (one
+thread). The numbers: docs/validation.md, standing wave.
+"""
+
+import sys
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from isph.particles import FLUID
+from tests.physics.test_standing_wave import standing_wave_simulation
+
+DETACHED = 1.5  # nearest fluid neighbour farther than this many spacings: off the surface
+WALL_STRIP = 3.0  # spacings from a wall's face
+
+
+def run(dx, periods, amplitude):
+    sim, k, peak = standing_wave_simulation(dx=dx, periods=periods, amplitude=amplitude)
+    length = 2 * np.pi / k
+    step = sim.stepper.step
+    found = {"first": np.nan, "first_wall": np.nan, "steps": 0, "steps_wall": 0,
+             "ids": set(), "ids_wall": set(), "speed": 0.0}
+
+    def step_and_look(dt, moving=None):
+        out = step(dt, moving)
+        P = sim.particles
+        f = P.kind == FLUID
+        xy = np.column_stack([P.x[f], P.z[f]])
+        gap = cKDTree(xy).query(xy, k=2)[0][:, 1]
+        off = gap > DETACHED * dx
+        near_wall = (P.x[f] < WALL_STRIP * dx) | (P.x[f] > length - WALL_STRIP * dx)
+        t = sim.t + dt
+        found["speed"] = max(found["speed"], float(np.hypot(P.u[f], P.w[f]).max()))
+        if off.any():
+            if np.isnan(found["first"]):
+                found["first"] = t
+            found["steps"] += int(off.sum())
+            found["ids"].update(P.ids[f][off].tolist())
+        if (off & near_wall).any():
+            if np.isnan(found["first_wall"]):
+                found["first_wall"] = t
+            found["steps_wall"] += int((off & near_wall).sum())
+            found["ids_wall"].update(P.ids[f][off & near_wall].tolist())
+        return out
+
+    sim.stepper.step = step_and_look
+    sim.run(None)
+    return sim, peak, found
+
+
+def main(dx=0.02, periods=8, amplitude=0.01):
+    sim, peak, r = run(dx, periods, amplitude)
+    print(f"standing wave, dx = {dx} m, {periods} periods, a = {amplitude} m "
+          f"(aω = {peak:.4f} m/s), {sim.n_steps} steps")
+    print(f"  anywhere: first left at t = {r['first']:.3f} s, {r['steps']} particle-steps, "
+          f"{len(r['ids'])} particles")
+    print(f"  within {WALL_STRIP:g} dx of a wall: first left at t = {r['first_wall']:.3f} s, "
+          f"{r['steps_wall']} particle-steps, {len(r['ids_wall'])} particles")
+    print(f"  fastest fluid particle {r['speed']:.4f} m/s = {r['speed'] / peak:.2f} aω; "
+          f"guard corrections {sim.stepper.wall_hits}")
+
+
+if __name__ == "__main__":
+    main(*(float(a) if i != 1 else int(a) for i, a in enumerate(sys.argv[1:])))
