@@ -182,7 +182,9 @@ def assemble(x, z, rho, p_known, source, unknown, pairs, mass, h, extrap=None,
     offset = np.zeros(nnz.shape[0] + 1, np.int64)
     np.cumsum(nnz, out=offset[1:])
     m = int(np.count_nonzero(unknown))
-    indices = np.empty(offset[-1], np.int64)
+    # 32-bit column indices and row pointers, as scipy keeps them: it would otherwise
+    # copy both into 32 bits on every assembly
+    indices = np.empty(offset[-1], np.int32)
     data = np.empty(offset[-1])
     rhs = np.zeros(m)
     n = x.shape[0]
@@ -199,7 +201,7 @@ def assemble(x, z, rho, p_known, source, unknown, pairs, mass, h, extrap=None,
     _fill(x, z, rho, p_known, source, row, start, index, pairs.f, mass, h, offset, indices,
           data, rhs, extrap, rho0, ax, az, air, float(g_air[0]), float(g_air[1]), dry,
           consistent)
-    indptr = np.concatenate(([0], offset[1:][unknown]))
+    indptr = np.concatenate(([0], offset[1:][unknown])).astype(np.int32)
     A = sp.csr_matrix((data, indices, indptr), shape=(m, m))
     A.has_sorted_indices = False  # each row: the diagonal, then the neighbour-list order
     return A, rhs, row
@@ -227,6 +229,39 @@ BLOCK = 512
 @njit(cache=True, inline="always")
 def _block_range(j, m):
     return j * BLOCK, min(m, (j + 1) * BLOCK)
+
+
+@njit(cache=True, parallel=True)
+def _diagonal(indptr, indices, data):
+    """The diagonal of a CSR matrix (unsigned index views), zero where a row has none."""
+    m = indptr.shape[0] - 1
+    out = np.zeros(m)
+    for i in prange(m):
+        for k in range(indptr[i], indptr[i + 1]):
+            if indices[k] == i:
+                out[i] += data[k]
+    return out
+
+
+@njit(cache=True, parallel=True)
+def _residual_norm(indptr, indices, data, b, x):
+    """|b − A x| (block-ordered sums, as in `_pcg`)."""
+    m = b.shape[0]
+    nb = (m + BLOCK - 1) // BLOCK
+    part = np.empty(nb)
+    for j in prange(nb):
+        i0, i1 = _block_range(j, m)
+        s2 = 0.0
+        for i in range(i0, i1):
+            s = b[i]
+            for k in range(indptr[i], indptr[i + 1]):
+                s -= data[k] * x[indices[k]]
+            s2 += s * s
+        part[j] = s2
+    total = 0.0
+    for j in range(nb):
+        total += part[j]
+    return np.sqrt(total)
 
 
 @njit(cache=True, parallel=True)
@@ -363,9 +398,9 @@ def solve(A, b, x0, tolerance=1e-6, max_iterations=1000, method="cg",
                           M=M, callback=tick)
         iterations, converged = count[0], info == 0
     elif method in ("cg", "two_level"):
-        inv = 1.0 / A.diagonal()
         unsigned = np.uint32 if A.indices.dtype == np.int32 else np.uint64
         indptr, indices = A.indptr.view(unsigned), A.indices.view(unsigned)
+        inv = 1.0 / _diagonal(indptr, indices, A.data)
         agg, factor = np.zeros(0, np.int64), np.zeros((0, 1))
         if method == "two_level":
             if positions is None or cell is None:
@@ -386,7 +421,11 @@ def solve(A, b, x0, tolerance=1e-6, max_iterations=1000, method="cg",
         raise ValueError(f"pressure_solver.method: unknown method {method!r}")
     t2 = time.perf_counter()
     stats.iterations = int(iterations)
-    stats.residual = float(np.linalg.norm(b - A @ x) / bnorm)
+    if method == "amg":
+        stats.residual = float(np.linalg.norm(b - A @ x) / bnorm)
+    else:
+        stats.residual = float(_residual_norm(indptr, indices, A.data,
+                                              np.asarray(b, dtype=np.float64), x) / bnorm)
     stats.setup_s = t1 - t0
     stats.solve_s = t2 - t1
     stats.converged = bool(converged)
