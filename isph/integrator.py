@@ -323,7 +323,7 @@ class ProjectionStep:
             t0 = time.perf_counter()
             # the concentration gradient at r*, where the lists were found (the two
             # positions differ by ½ Δt² |a|: `isph.physics.shifting`)
-            dxs, dzs = shifting.shift(xs, zs, u_new, w_new, pairs, self.volume,
+            dxs, dzs = shifting.shift(x_new, z_new, u_new, w_new, start, index, self.volume,
                                       self.h, self.dx, dt, self.shift_coefficient,
                                       self.shift_max, fluid, free)
             x_new += dxs

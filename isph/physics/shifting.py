@@ -9,13 +9,6 @@ with R = 0.2 (the anti-clumping term of Lind et al.), V_b = m/ρ0, A the scene's
 ``coefficient`` (default 2) and |δr| capped at ``max_fraction``·Δx. On the free surface
 only the component tangent to the surface is kept (n = −∇C/|∇C|), so the surface
 does not diffuse.
-
-The gradient is taken at the positions where the step's neighbour lists and kernel values
-were found, r* (`isph.integrator`), and the shift is added to r_{t+1}: the two differ by
-½Δt² |a| (the pressure's and gravity's part of the step), a median 4 × 10⁻⁵ m and at most
-9 × 10⁻⁵ m in the paper's case at t = 7 s (dx = 0.01 m), and the shifts taken at either
-differ by 0.7 % of their sum. Taking the gradient at r* spares the step a square root and
-two kernel evaluations per pair (`docs/performance.md`).
 """
 
 import math
@@ -23,15 +16,12 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ..kernels import w
+from ..kernels import dw_dr, w
 
 
 @njit(cache=True, parallel=True)
-def shift(x, z, u, v, pairs, volume, h, dx, dt, coefficient, max_shift, targets, surface):
-    """Displacements (δx, δz) in m for the particles flagged in ``targets``, from the
-    concentration gradient of the particles at (x, z) (m) with their neighbour lists and
-    kernel values ``pairs`` (`isph.neighbours.Pairs` at those positions)."""
-    start, index, wk, fk = pairs.start, pairs.index, pairs.w, pairs.f
+def shift(x, z, u, v, start, index, volume, h, dx, dt, coefficient, max_shift, targets, surface):
+    """Displacements (δx, δz) in m for the particles flagged in ``targets``."""
     n = x.shape[0]
     sx_out = np.zeros(n)
     sz_out = np.zeros(n)
@@ -45,8 +35,11 @@ def shift(x, z, u, v, pairs, volume, h, dx, dt, coefficient, max_shift, targets,
             b = index[k]
             rx = x[a] - x[b]
             rz = z[a] - z[b]
-            ratio = wk[k] / w_dx
-            f = volume * (1.0 + 0.2 * ratio * ratio * ratio * ratio) * fk[k]
+            r = math.sqrt(rx * rx + rz * rz)
+            if r <= 0.0:
+                continue
+            ratio = w(r, h) / w_dx
+            f = volume * (1.0 + 0.2 * ratio * ratio * ratio * ratio) * dw_dr(r, h) / r
             gx += f * rx
             gz += f * rz
         d = coefficient * h * math.hypot(u[a], v[a]) * dt
