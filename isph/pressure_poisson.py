@@ -243,25 +243,37 @@ def _diagonal(indptr, indices, data):
     return out
 
 
+@njit(cache=True, inline="always")
+def _ordered_sum(part):
+    """The blocks' partial sums added in block order."""
+    total = 0.0
+    for j in range(part.shape[0]):
+        total += part[j]
+    return total
+
+
 @njit(cache=True, parallel=True)
-def _residual_norm(indptr, indices, data, b, x):
-    """|b − A x| (block-ordered sums, as in `_pcg`)."""
+def _residual(indptr, indices, data, b, x, r):
+    """r ← b − A x (CSR with unsigned index views); returns (b·b, r·r), summed block by
+    block in block order."""
     m = b.shape[0]
     nb = (m + BLOCK - 1) // BLOCK
-    part = np.empty(nb)
+    part_b = np.empty(nb)
+    part_r = np.empty(nb)
     for j in prange(nb):
         i0, i1 = _block_range(j, m)
-        s2 = 0.0
+        sb = 0.0
+        sr = 0.0
         for i in range(i0, i1):
-            s = b[i]
+            s = 0.0
             for k in range(indptr[i], indptr[i + 1]):
-                s -= data[k] * x[indices[k]]
-            s2 += s * s
-        part[j] = s2
-    total = 0.0
-    for j in range(nb):
-        total += part[j]
-    return np.sqrt(total)
+                s += data[k] * x[indices[k]]
+            r[i] = b[i] - s
+            sb += b[i] * b[i]
+            sr += r[i] * r[i]
+        part_b[j] = sb
+        part_r[j] = sr
+    return _ordered_sum(part_b), _ordered_sum(part_r)
 
 
 @njit(cache=True, parallel=True)
@@ -288,25 +300,7 @@ def _pcg(indptr, indices, data, inv_diag, agg, factor, b, x0, tolerance, max_ite
     q = np.empty(m)
     rc = np.empty(n_cells)
     part = np.empty(nb)
-    part2 = np.empty(nb)
-    for j in prange(nb):
-        i0, i1 = _block_range(j, m)
-        sb = 0.0
-        sr = 0.0
-        for i in range(i0, i1):
-            s = 0.0
-            for k in range(indptr[i], indptr[i + 1]):
-                s += data[k] * x[indices[k]]
-            r[i] = b[i] - s
-            sb += b[i] * b[i]
-            sr += r[i] * r[i]
-        part[j] = sb
-        part2[j] = sr
-    bb = 0.0
-    rr = 0.0
-    for j in range(nb):
-        bb += part[j]
-        rr += part2[j]
+    bb, rr = _residual(indptr, indices, data, b, x, r)
     limit = tolerance * tolerance * bb
     rz = 0.0
     iterations = 0
@@ -326,9 +320,7 @@ def _pcg(indptr, indices, data, inv_diag, agg, factor, b, x0, tolerance, max_ite
                 zr[i] = zi
                 s += r[i] * zi
             part[j] = s
-        rz_new = 0.0
-        for j in range(nb):
-            rz_new += part[j]
+        rz_new = _ordered_sum(part)
         beta = rz_new / rz if iterations > 0 else 0.0
         rz = rz_new
         for i in prange(m):
@@ -343,9 +335,7 @@ def _pcg(indptr, indices, data, inv_diag, agg, factor, b, x0, tolerance, max_ite
                 q[i] = s
                 sp_ += p[i] * s
             part[j] = sp_
-        pq = 0.0
-        for j in range(nb):
-            pq += part[j]
+        pq = _ordered_sum(part)
         if not pq > 0.0:  # not positive definite along p: stop, reported as not converged
             break
         alpha = rz / pq
@@ -357,9 +347,7 @@ def _pcg(indptr, indices, data, inv_diag, agg, factor, b, x0, tolerance, max_ite
                 r[i] -= alpha * q[i]
                 s += r[i] * r[i]
             part[j] = s
-        rr = 0.0
-        for j in range(nb):
-            rr += part[j]
+        rr = _ordered_sum(part)
         iterations += 1
     return x, iterations, not rr > limit
 
@@ -424,8 +412,9 @@ def solve(A, b, x0, tolerance=1e-6, max_iterations=1000, method="cg",
     if method == "amg":
         stats.residual = float(np.linalg.norm(b - A @ x) / bnorm)
     else:
-        stats.residual = float(_residual_norm(indptr, indices, A.data,
-                                              np.asarray(b, dtype=np.float64), x) / bnorm)
+        _, rr = _residual(indptr, indices, A.data, np.asarray(b, dtype=np.float64), x,
+                          np.empty_like(x))
+        stats.residual = float(np.sqrt(rr) / bnorm)
     stats.setup_s = t1 - t0
     stats.solve_s = t2 - t1
     stats.converged = bool(converged)

@@ -176,49 +176,39 @@ def test_hydrostatic_pressure_solves_every_row_of_a_disordered_set_exactly():
     assert np.abs(P0 - hydro[unknown]).max() > 1.0
 
 
-THREADS_SCRIPT = """
-import numpy as np, numba
-from isph import pressure_poisson as pp
-from tests_lattice import system
-A, b, x0, pos, cell = system()
-out = []
-for t in (1, 3):
-    numba.set_num_threads(t)
-    P, stats = pp.solve(A, b, x0, 1e-8, 1000, "two_level", pos, cell)
-    out.append((P.tobytes(), stats.iterations))
-print(out[0] == out[1], out[0][1], numba.get_num_threads())
-"""
-
-
-def test_the_two_level_solve_gives_the_same_bits_on_any_number_of_threads(tmp_path):
+def test_the_two_level_solve_gives_the_same_bits_on_any_number_of_threads():
     """Conjugate gradients sum their dot products block by block in a fixed order, so
     one and three threads give the same pressure to the last bit (a run does not depend
-    on how many threads it is given)."""
+    on how many threads it is given; in a process of its own with three threads, as the
+    suite's workers have one)."""
     import subprocess
     import sys
     import textwrap
-    from pathlib import Path
 
-    (tmp_path / "tests_lattice.py").write_text(textwrap.dedent(f"""
-        import numpy as np
+    code = textwrap.dedent(f"""
+        import numba, numpy as np
         from isph.neighbours import kernel_pairs
-        from isph.pressure_poisson import assemble
-        def system():
-            rng = np.random.default_rng(5)
-            g = np.arange(-40, 41) * {DX}
-            x, z = [a.ravel() + rng.uniform(-0.2, 0.2, a.size) * {DX}
-                    for a in np.meshgrid(g, g[:30])]
-            pairs = kernel_pairs(x, z, np.ones(x.size, bool), 2 * {H}, {H})
-            unknown = z < z.max() - 2 * {DX}
-            A, b, _ = assemble(x, z, np.full(x.size, 1000.0), np.zeros(x.size),
-                               rng.normal(0, 1e3, x.size), unknown, pairs, 0.1, {H})
-            return A, b, np.zeros(b.size), (x[unknown], z[unknown]), 3 * {DX}
-        """))
-    env = dict(os.environ, NUMBA_NUM_THREADS="3",
-               PYTHONPATH=os.pathsep.join([str(tmp_path), str(Path(__file__).parents[1])]))
-    done = subprocess.run([sys.executable, "-c", THREADS_SCRIPT], env=env, text=True,
-                          capture_output=True, timeout=300)
-    assert done.returncode == 0, done.stderr[-2000:]
-    same, iterations, threads = done.stdout.split()
-    assert threads == "3" and int(iterations) > 5  # the solve did iterate, on 3 threads
+        from isph.pressure_poisson import assemble, solve
+        rng = np.random.default_rng(5)
+        g = np.arange(-40, 41) * {DX}
+        x, z = [a.ravel() + rng.uniform(-0.2, 0.2, a.size) * {DX}
+                for a in np.meshgrid(g, g[:30])]
+        pairs = kernel_pairs(x, z, np.ones(x.size, bool), 2 * {H}, {H})
+        unknown = z < z.max() - 2 * {DX}
+        A, b, _ = assemble(x, z, np.full(x.size, 1000.0), np.zeros(x.size),
+                           rng.normal(0, 1e3, x.size), unknown, pairs, 0.1, {H})
+        out = []
+        for threads in (1, 3):
+            numba.set_num_threads(threads)
+            P, stats = solve(A, b, np.zeros(b.size), 1e-8, 1000, "two_level",
+                             (x[unknown], z[unknown]), 3 * {DX})
+            out.append((P.tobytes(), stats.iterations))
+        assert numba.get_num_threads() == 3
+        print(out[0] == out[1], out[0][1])
+    """)
+    env = dict(os.environ, NUMBA_NUM_THREADS="3")
+    same, iterations = subprocess.run([sys.executable, "-c", code], env=env,
+                                      capture_output=True, text=True, check=True,
+                                      timeout=300).stdout.split()
+    assert int(iterations) > 5  # the solve did iterate
     assert same == "True"
