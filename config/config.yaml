@@ -34,9 +34,11 @@ presets:
 # 15 minutes on a 2-core machine, within the 20 that the default should need there.
 preset: paper
 
-# Threads per job; NUMBA_NUM_THREADS of each simulation. With --cores 2 and simulate: 1
-# two designs run side by side.
-threads: {simulate: 1, analyse: 2}
+# Threads per job. With --cores 2 and simulate: 1 two designs run side by side; with
+# share_idle_cores a simulation that runs alone (the third design) takes both cores, and
+# gives one back when another starts (same result on any number of threads; local runs
+# only, a cluster job keeps its own threads).
+threads: {simulate: 1, analyse: 2, share_idle_cores: true}
 
 analysis:
   # start of the analysis window: half a period before the first overtopping among the

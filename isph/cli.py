@@ -26,15 +26,24 @@ def _parser():
                      help="continue from the last checkpoint in --out (or start if none)")
     run.add_argument("--keep-checkpoint", action="store_true",
                      help="keep the last checkpoint after the run has finished")
+    run.add_argument("--share-cores", metavar="FOLDER",
+                     help="share the machine's cores (up to NUMBA_NUM_THREADS) with the "
+                          "other runs that name FOLDER: take the ones they leave idle")
     return p
 
 
-def run(scene_path, out_dir, progress=True, resume=False, keep_checkpoint=False):
+def run(scene_path, out_dir, progress=True, resume=False, keep_checkpoint=False,
+        share_cores=None):
     """Run a scene file into ``out_dir``; returns the finished `Simulation`.
 
     With ``resume``, continue from the last checkpoint in ``out_dir`` if there is one.
+    With ``share_cores`` (a folder), the run's thread count follows the cores the other
+    runs sharing that folder leave idle (`isph.core_share`); the result is the same.
     """
+    import contextlib
+
     from . import io
+    from .core_share import CoreShare
     from .scene import load
     from .simulation import Simulation
 
@@ -47,8 +56,12 @@ def run(scene_path, out_dir, progress=True, resume=False, keep_checkpoint=False)
     elif resume:
         log.info("no checkpoint in %s: starting from t=0", out_dir)
     writer = io.RunWriter(out_dir, scene, sim.particles, resume_from=ckpt)
+    share = (CoreShare(share_cores) if share_cores
+             else contextlib.nullcontext())
     try:
-        sim.run(writer, checkpoint=lambda s: writer.checkpoint(s.state()))
+        with share:
+            every = [(share.every_s, share.update)] if share_cores else []
+            sim.run(writer, checkpoint=lambda s: writer.checkpoint(s.state()), every=every)
     except BaseException:
         writer.abort()
         raise
@@ -65,7 +78,7 @@ def main(argv=None):
 
     try:
         sim = run(args.scene, args.out, progress=not args.quiet, resume=args.resume,
-                  keep_checkpoint=args.keep_checkpoint)
+                  keep_checkpoint=args.keep_checkpoint, share_cores=args.share_cores)
     except SceneError as exc:
         print(f"isph: error: {exc}", file=sys.stderr)
         return 2

@@ -162,11 +162,14 @@ class Simulation:
             part.after_removal(self)
         self.guards.after_step(self)
 
-    def run(self, writer=None, checkpoint=None, checkpoint_wall_s=120.0):
+    def run(self, writer=None, checkpoint=None, checkpoint_wall_s=120.0, every=()):
         """Advance to the scene's duration, sending snapshots and gauges to ``writer``.
 
         ``checkpoint(sim)`` is called every ``checkpoint_interval`` of simulated time if
         the scene sets one, else every ``checkpoint_wall_s`` seconds of wall time.
+        ``every``: pairs (seconds, callback): each ``callback(sim)`` is called between
+        steps once that much wall time has passed since its last call (for what concerns
+        the machine, not the physics: `isph.core_share`).
         """
         sc, c = self.scene, self.clock
         out_every, gauge_every = sc.output_interval, sc.gauge_interval
@@ -175,6 +178,7 @@ class Simulation:
         t_wall0 = time.perf_counter()
         wall_before = c.wall_time_s
         last_ckpt_wall = t_wall0
+        last_call = [t_wall0] * len(every)
         eps = 1e-9
         try:
             while True:
@@ -212,6 +216,12 @@ class Simulation:
                 landing = n_left == 1
                 self.advance(dt, target if landing else None)
                 bar.update(c.t, dt, self.stepper.last_solve.iterations, self.particles.n)
+                if every:
+                    now = time.perf_counter()
+                    for i, (seconds, callback) in enumerate(every):
+                        if now - last_call[i] >= seconds:
+                            callback(self)
+                            last_call[i] = now
         finally:
             bar.close()
             c.wall_time_s = wall_before + time.perf_counter() - t_wall0

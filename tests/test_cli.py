@@ -124,3 +124,31 @@ def test_a_run_that_fails_keeps_its_last_checkpoint_and_resumes_from_it(tmp_path
     monkeypatch.setattr(simulation.ProjectionStep, "step", real_step)
     assert cli.main(["run", str(path), "--out", str(out), "--quiet", "--resume"]) == 0
     assert (out / "particles.nc").exists() and (out / "gauges.nc").exists()
+
+
+def test_a_run_sharing_cores_holds_its_seat_while_it_runs_and_gives_the_same_result(
+        tmp_path, tank_scene, monkeypatch):
+    """`--share-cores FOLDER`: the run holds a seat in FOLDER while it runs (seen from the
+    step), leaves it at the end, and writes the particles of a run without it."""
+    from isph import simulation
+
+    scene = tank_scene(dx=0.025, width=0.5, depth=0.2, duration=0.02)
+    path = write_scene(tmp_path / "tank.yaml", scene)
+    seats = tmp_path / "cores"
+    assert main(["run", str(path), "--out", str(tmp_path / "alone"), "--quiet"]) == 0
+    seen = []
+    advance = simulation.Simulation.advance
+
+    def advance_and_look(sim, dt, t_end=None):
+        seen.append(len(list(seats.glob("*"))))
+        return advance(sim, dt, t_end)
+
+    monkeypatch.setattr(simulation.Simulation, "advance", advance_and_look)
+    assert main(["run", str(path), "--out", str(tmp_path / "shared"), "--quiet",
+                 "--share-cores", str(seats)]) == 0
+    assert seen and set(seen) == {1}
+    assert not list(seats.glob("*"))
+    a = io.open_dataset(tmp_path / "alone" / "particles.nc")
+    b = io.open_dataset(tmp_path / "shared" / "particles.nc")
+    for name in ("x", "z", "u", "w", "p"):
+        assert (a[name].values == b[name].values).all()

@@ -2,6 +2,7 @@
 dx = 0.04 m for 2 simulated seconds), in a copy of the workflow: simulations, the table,
 the figures and the report, checked against the run's own data."""
 
+import re
 import time
 
 import numpy as np
@@ -52,7 +53,7 @@ def test_every_design_ran_with_the_test_preset(run):
                                        atol=1e-12)
             assert particles.sizes["time"] == 21  # every 0.1 s
             command = (f"isph run results/test/{name}/r{k}/scene.yaml --out "
-                       f"results/test/{name}/r{k}")
+                       f"results/test/{name}/r{k} --share-cores results/.core_share")
             assert particles.attrs["history"].endswith(f"run of scene '{name}' (command: "
                                                        f"{command})")
             # the repeats start from lattices apart by at most 0.01 dx and end apart
@@ -63,7 +64,11 @@ def test_every_design_ran_with_the_test_preset(run):
                 start, end = np.nanmax(np.abs(x - first), axis=1)
                 assert 0 < start <= 0.01 * 0.04 * (1 + 1e-9) and end > start
             log = (d / "simulate.log").read_text()
-            assert "NUMBA_NUM_THREADS=1" in log and " steps in " in log
+            # run locally: each job starts on its one thread with numba's pool as large as
+            # --cores, sharing them with the others (threads.share_idle_cores)
+            assert "--share-cores results/.core_share with NUMBA_NUM_THREADS=2 (job " \
+                   "threads 1)" in log and " steps in " in log
+            assert re.search(r"isph: threads: [12] \(\d runs? sharing 2 cores\)", log), log
             bench = pd.read_csv(d / "benchmark.tsv", sep="\t")
             assert bench.loc[0, "s"] > 0
 

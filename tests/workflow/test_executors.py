@@ -78,6 +78,11 @@ def test_every_job_ran_as_a_separate_process_of_the_local_cluster(cluster_run):
     blocks = rule_blocks(proc.output)
     assert sorted(name for kind, name, _ in blocks if kind == "localrule") == \
         ["prepare_scene"] * 3
+    # a cluster job keeps the threads it was given: no cores borrowed
+    for name in DESIGNS:
+        log = (wf / f"results/test/{name}/r0/simulate.log").read_text()
+        assert "with NUMBA_NUM_THREADS=1 (job threads 1)" in log
+        assert "--share-cores" not in log
 
 
 def test_the_cluster_run_gives_the_summary_of_its_gauge_records(cluster_run):

@@ -195,6 +195,22 @@ check_config(config)
 PRESET = config["preset"]
 VALIDATION_SCENES = sorted(p.stem for p in SCENE_DIR.glob("*.yaml"))
 
+# where the simulations of one machine hold their seats (`isph.core_share`)
+CORE_SHARE_FOLDER = "results/.core_share"
+
+
+def shared_cores(wildcards, threads):
+    """The cores a simulation may take once the jobs beside it leave them idle: --cores
+    when Snakemake runs the jobs on this machine and threads.share_idle_cores is on, else
+    the job's own threads (a cluster job has only what it was given)."""
+    if (config["threads"]["share_idle_cores"] and workflow.local_exec
+            and not workflow.remote_exec):
+        try:
+            return max(threads, int(workflow.cores))
+        except WorkflowError:  # no --cores (a report, a dry run of the plan)
+            pass
+    return threads
+
 
 def _alternatives(names):
     return "|".join(re.escape(n) for n in names)

@@ -1,7 +1,9 @@
 # One simulation per design, preset and repeat: results/{preset}/{design}/r{repeat}/
 # particles.nc and gauges.nc, the solver's progress lines in simulate.log, Snakemake's
-# benchmark (wall time, memory) in benchmark.tsv. `threads` becomes NUMBA_NUM_THREADS, so --cores 2 with one
-# thread per job runs two designs side by side without oversubscribing the cores.
+# benchmark (wall time, memory) in benchmark.tsv. A job starts with `threads` threads, so --cores 2 with
+# one thread per job runs two designs side by side without oversubscribing the cores; with
+# threads.share_idle_cores a job takes the cores the others leave idle (`isph run
+# --share-cores`, up to params.cores: --cores when run locally, its own threads otherwise).
 
 
 rule simulate:
@@ -15,6 +17,9 @@ rule simulate:
     benchmark:
         "results/{preset}/{design}/r{repeat}/benchmark.tsv"
     threads: config["threads"]["simulate"]
+    params:
+        cores=shared_cores,
+        share_folder=CORE_SHARE_FOLDER,
     resources:
         mem_mb=2000,
         runtime=60,

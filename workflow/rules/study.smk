@@ -52,6 +52,10 @@ use rule simulate as simulate_study with:
         "results/{preset}/study/{design}/{case}/simulate.log",
     benchmark:
         "results/{preset}/study/{design}/{case}/benchmark.tsv"
+    params:
+        # the study's CPU times are one thread's: no borrowed cores
+        cores=lambda wildcards, threads: threads,
+        share_folder=CORE_SHARE_FOLDER,
     wildcard_constraints:
         case=STUDY_CASE_PATTERN,
 

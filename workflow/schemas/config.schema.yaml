@@ -73,6 +73,9 @@ properties:
     properties:
       simulate: {type: integer, minimum: 1, default: 1}
       analyse: {type: integer, minimum: 1, default: 2}
+      # run locally, a simulation takes the cores that the simulations beside it leave
+      # idle (up to --cores), same result; never under a cluster executor
+      share_idle_cores: {type: boolean, default: true}
   analysis:
     type: object
     additionalProperties: false

@@ -1,5 +1,8 @@
-"""Snakemake script of rule `simulate`: `isph run scene.yaml --out DIR` with
-NUMBA_NUM_THREADS = the job's threads and the solver's progress lines in the log.
+"""Snakemake script of rule `simulate`: `isph run scene.yaml --out DIR` on the job's
+threads, with the solver's progress lines in the log. Where ``params.cores`` exceeds the
+job's threads, numba's pool is that large and the run shares the cores with the other
+simulations of the machine (`isph run --share-cores`): it starts on its threads and takes
+the cores they leave idle.
 
 A run that was killed leaves its last checkpoint in DIR/checkpoint/; the next attempt
 continues from it (``--resume``) if it belongs to the same scene, and starts afresh
@@ -28,13 +31,16 @@ def checkpoint_matches(out_dir, scene):
 
 
 def main():
-    os.environ["NUMBA_NUM_THREADS"] = str(snakemake.threads)  # before numba is imported
+    cores = max(int(snakemake.params.cores), snakemake.threads)
+    os.environ["NUMBA_NUM_THREADS"] = str(cores)  # before numba is imported
     from isph import cli
     from isph.scene import load
 
     scene_path = snakemake.input.scene
     out_dir = Path(snakemake.output.gauges).parent
     args = ["run", scene_path, "--out", str(out_dir)]
+    if cores > snakemake.threads:
+        args += ["--share-cores", snakemake.params.share_folder]
     if checkpoint_matches(out_dir, load(scene_path)):
         args.append("--resume")
     elif (out_dir / "checkpoint").exists():
@@ -42,7 +48,8 @@ def main():
     with open(snakemake.log[0], "w", buffering=1) as log:
         sys.stdout = sys.stderr = log
         print(f"simulate: isph {' '.join(args)} with NUMBA_NUM_THREADS="
-              f"{os.environ['NUMBA_NUM_THREADS']}", flush=True)
+              f"{os.environ['NUMBA_NUM_THREADS']} (job threads {snakemake.threads})",
+              flush=True)
         sys.argv = ["isph", *args]  # the command the outputs' history attribute records
         status = cli.main(args)
     sys.stdout, sys.stderr = sys.__stdout__, sys.__stderr__
