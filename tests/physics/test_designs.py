@@ -1,5 +1,6 @@
 """The three breakwater designs of SPEC §3 (config/designs/) at dx = 0.02 m run 8 s
-stable, and the porous armour overtops less than the sloping wall.
+stable, the wall guard corrects few particles, and the porous armour overtops less than
+the sloping wall.
 
 To fit the suite, the flume is shortened: the paddle stands at x = −2.6 m (1.24
 wavelengths from the wall) instead of −5.12 m, so that four waves reach the structure
@@ -70,3 +71,17 @@ def test_each_design_runs_8_s_stable(runs):
 def test_the_porous_armour_overtops_less_than_the_sloping_wall(runs):
     volume = {name: rows[-1, 1] for name, (rows, _, _) in runs.items()}
     assert volume["porous"] < volume["sloping"], volume
+
+
+@pytest.mark.slow
+def test_the_wall_guard_concerns_few_particles(runs):
+    """The no-penetration guard is a safety net: the pressure keeps the fluid off the
+    walls, so the guard corrects few particles. The target is at most 200 particles in a
+    13-s run of each design; over these 8 s, pro rata, 123. (Measured 2026-12-18: porous
+    32, vertical 46, sloping 89 particles, in 1,145, 1,760 and 2,757 corrections; over 13 s
+    the sloping design's guard reached 169 particles, the vertical's 95.)"""
+    for name, (_, sim, _) in runs.items():
+        meta = sim.metadata()
+        assert meta["wall_guard_particles"] <= 200 * 8.0 / 13.0, (name, meta)
+        # one correction is one particle put back in one step
+        assert meta["wall_guard_particles"] <= meta["wall_guard_corrections"], (name, meta)
