@@ -1,13 +1,15 @@
 """The flume's still-water level with and without the return of overtopped water.
 
-The shortened flume of `tests/physics/test_designs.py` (paddle 2.6 m from the wall,
-dx = 0.02 m) with one design, run twice, `overtopping.return: none` and `recirculate`;
+One design at dx = 0.02 m, run twice, `overtopping.return: none` and `recirculate`, in
+the shortened flume of `tests/physics/test_designs.py` (paddle 2.6 m from the wall) or,
+with ``full``, in the design's own flume (paddle at x = −5.12 m, as the presets run it);
 prints, per wave period, the mean surface elevation at each gauge (mm; the waves' set-down
 included) and the return's books.
 
-    python -m tests.validation.flume_level [design] [duration_s]
+    python -m tests.validation.flume_level [design] [duration_s] [short|full]
 
-(design: porous, vertical or sloping, default sloping; duration default 13 s.)
+(design: porous, vertical or sloping, default sloping; duration default 13 s; default
+short.)
 """
 
 import copy
@@ -18,14 +20,18 @@ import numpy as np
 from isph import scene as scene_mod
 from isph.simulation import Simulation
 from tests.physics.recording import GaugeRecord
-from tests.physics.test_designs import shortened
+from tests.physics.test_designs import DESIGN_DIR, shortened
 
 BOOKS = ("particles_overtopped", "overtopping_volume_m2", "particles_landed",
          "particles_returned", "returned_volume_m2", "return_pipe_volume_m2")
 
 
-def run(design, mode, duration):
-    d = copy.deepcopy(shortened(design).data)
+def run(design, mode, duration, full=False):
+    if full:
+        d = scene_mod.load(DESIGN_DIR / f"{design}.yaml").data
+        d["dx"] = 0.02
+    else:
+        d = copy.deepcopy(shortened(design).data)
     d["overtopping"]["return"] = mode
     d.update(duration=duration, output_interval=duration)
     scene = scene_mod.from_dict(d)
@@ -35,9 +41,9 @@ def run(design, mode, duration):
     return scene, sim, rec
 
 
-def main(design="sloping", duration=13.0):
+def main(design="sloping", duration=13.0, flume="short"):
     for mode in ("none", "recirculate"):
-        scene, sim, rec = run(design, mode, duration)
+        scene, sim, rec = run(design, mode, duration, full=flume == "full")
         meta = sim.metadata()
         period = float(scene.section("paddle")["period"])
         print(f"{design}, return: {mode}: " + ", ".join(f"{k} {meta[k]}" for k in BOOKS
@@ -54,4 +60,5 @@ def main(design="sloping", duration=13.0):
 
 if __name__ == "__main__":
     main(sys.argv[1] if len(sys.argv) > 1 else "sloping",
-         float(sys.argv[2]) if len(sys.argv) > 2 else 13.0)
+         float(sys.argv[2]) if len(sys.argv) > 2 else 13.0,
+         sys.argv[3] if len(sys.argv) > 3 else "short")
