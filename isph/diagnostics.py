@@ -1,14 +1,19 @@
 """Wave gauges, pressure probes and numbers that describe the state (numpy).
 
 - `surface_elevation`: η at a gauge x, m: on each side of x, the highest fluid particle
-  within dx that belongs to the water column, interpolated linearly to x, plus dx/2, the
-  half spacing the particle stands for; NaN where there is no fluid. The column, of the
-  particles within 2 dx of the gauge, rises from its lowest particle and ends at the first
-  vertical gap larger than 1.5 dx, so that a particle or droplet thrown off the surface
-  is not read as the surface (it gave one-sample spikes in the records). Taking the
-  highest particle of a ±dx window instead of interpolating would read a sloping surface
-  high by up to slope × dx (2 mm in the paper's wave at dx = 0.02 m), enough to make an
-  absorbing paddle drift.
+  within 1.5 dx that belongs to the water column, interpolated linearly to x, plus dx/2,
+  the half spacing the particle stands for; NaN where there is no fluid. The column, of
+  the particles within 2 dx of the gauge, rises from its lowest particle and ends at the
+  first vertical gap larger than 1.5 dx, so that a particle or droplet thrown off the
+  surface is not read as the surface (it gave one-sample spikes in the records). Taking
+  the highest particle of a ±dx window instead of interpolating would read a sloping
+  surface high by up to slope × dx (2 mm in the paper's wave at dx = 0.02 m), enough to
+  make an absorbing paddle drift. Each side spans 1.5 dx, not dx, so that it always holds
+  a whole column of the lattice: with sides of dx, a column standing at the gauge's x
+  split between the sides by its particles' jitter while the next column stood just
+  beyond dx, and a side then held only the lower part of the split column (in the
+  paper preset's records, single samples 3–5 dx low in still water as columns drifted
+  past the gauges).
 - `probe_pressure`: P at a point, Pa, by kernel interpolation over fluid particles with
   Shepard normalisation, Σ V_b P_b W / Σ V_b W; NaN where no fluid lies within 2h.
 """
@@ -38,8 +43,8 @@ def _column_top(z, gap):
 
 def surface_elevation(x, z, gauge_x, dx):
     """η (m) at each gauge position for fluid particles at (x, z): on each side of the
-    gauge, the highest particle within dx that belongs to the water column, interpolated
-    linearly to the gauge, plus dx/2. The column is that of the particles within 2 dx of
+    gauge, the highest particle within 1.5 dx that belongs to the water column,
+    interpolated linearly to the gauge, plus dx/2. The column is that of the particles within 2 dx of
     the gauge, rising from the lowest with no vertical gap above 1.5 dx: a particle or a
     droplet thrown off the surface is not the surface."""
     out = np.full(len(gauge_x), np.nan)
@@ -48,8 +53,8 @@ def surface_elevation(x, z, gauge_x, dx):
         if not np.any(near):
             continue
         top = _column_top(z[near], 1.5 * dx) + 1e-12
-        left = (x >= xg - dx) & (x < xg) & (z <= top)
-        right = (x >= xg) & (x <= xg + dx) & (z <= top)
+        left = (x >= xg - 1.5 * dx) & (x < xg) & (z <= top)
+        right = (x >= xg) & (x <= xg + 1.5 * dx) & (z <= top)
         if np.any(left) and np.any(right):
             il = np.flatnonzero(left)[np.argmax(z[left])]
             ir = np.flatnonzero(right)[np.argmax(z[right])]

@@ -181,6 +181,24 @@ def copy_with_paddle(data, **paddle):
     return d
 
 
+def test_gauge_reads_the_surface_when_a_column_stands_at_its_x():
+    """Columns of particles under a flat surface η = 0.3 m, one of them at the gauge's x
+    with its top three particles a hair to the right of it and the rest a hair to the
+    left, the next column to the left just beyond dx: the gauge reads the surface, not
+    the split column's lower part (3 dx low, the one-sample dips of the records)."""
+    from isph.diagnostics import surface_elevation
+
+    dx = 0.01
+    xg = 0.5
+    cols = xg + dx * np.arange(-10, 11)
+    cols[9] -= 1e-4  # the column left of the gauge, just beyond dx
+    x = np.repeat(cols, 10)
+    z = (0.3 - 0.5 * dx - dx * np.arange(10)[None, :] + 0 * cols[:, None]).ravel()
+    at_gauge = np.isclose(x, xg)
+    x[at_gauge] += np.where(np.arange(10) < 3, 1e-6, -1e-6)
+    np.testing.assert_allclose(surface_elevation(x, z, [xg], dx), 0.3, atol=1e-12)
+
+
 def test_gauge_ignores_a_particle_thrown_off_the_surface():
     """Columns of particles under a flat surface η = 0.3 m, and above them a detached
     particle 3 dx up and a droplet of two particles 2.5 dx up: the gauge reads the
