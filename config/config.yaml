@@ -23,15 +23,16 @@ baseline: porous
 # `repeats` (a workflow key, not a scene key): runs of every design, r0 as drawn and
 # repeat k with its fluid lattice perturbed by at most 0.01 dx (scene seed k); the
 # summary's 95 % intervals pool the waves of all repeats. One paper run per design costs
-# about 15 CPU-minutes, so the default keeps one repeat (its intervals rest on the five
-# waves of that run) until the solver is fast enough for three within 20 minutes.
+# about 4-5 CPU-minutes, and three repeats took 19 min 50 s on a 2-core machine, with no
+# margin under the 20 minutes the default should take, so the default keeps one repeat
+# (its intervals rest on the five waves of that run).
 presets:
   paper: {dx: 0.01, duration: 13.0, repeats: 1}
   quick: {dx: 0.02, duration: 13.0, repeats: 3}
 
 # The preset `snakemake --cores 2` runs; `--config preset=quick` picks another. The default
-# is the paper's resolution: its three designs (about 16,000 particles each) take about
-# 15 minutes on a 2-core machine, within the 20 that the default should need there.
+# is the paper's resolution: its three designs (about 16,000 particles each) took 7 min 36 s
+# on a 2-core machine, within the 20 that the default should need there.
 preset: paper
 
 # Threads per job. With --cores 2 and simulate: 1 two designs run side by side; with
