@@ -56,11 +56,10 @@ def run(scene_path, out_dir, progress=True, resume=False, keep_checkpoint=False,
     elif resume:
         log.info("no checkpoint in %s: starting from t=0", out_dir)
     writer = io.RunWriter(out_dir, scene, sim.particles, resume_from=ckpt)
-    share = (CoreShare(share_cores) if share_cores
-             else contextlib.nullcontext())
+    share = CoreShare(share_cores) if share_cores else None
     try:
-        with share:
-            every = [(share.every_s, share.update)] if share_cores else []
+        with share or contextlib.nullcontext():
+            every = [(share.every_s, share.update)] if share else []
             sim.run(writer, checkpoint=lambda s: writer.checkpoint(s.state()), every=every)
     except BaseException:
         writer.abort()

@@ -44,9 +44,9 @@ def _column_top(z, gap):
 def surface_elevation(x, z, gauge_x, dx):
     """η (m) at each gauge position for fluid particles at (x, z): on each side of the
     gauge, the highest particle within 1.5 dx that belongs to the water column,
-    interpolated linearly to the gauge, plus dx/2. The column is that of the particles within 2 dx of
-    the gauge, rising from the lowest with no vertical gap above 1.5 dx: a particle or a
-    droplet thrown off the surface is not the surface."""
+    interpolated linearly to the gauge, plus dx/2. The column is that of the particles
+    within 2 dx of the gauge, rising from the lowest with no vertical gap above 1.5 dx: a
+    particle or a droplet thrown off the surface is not the surface."""
     out = np.full(len(gauge_x), np.nan)
     for i, xg in enumerate(gauge_x):
         near = (x >= xg - 2 * dx) & (x <= xg + 2 * dx)

@@ -321,8 +321,8 @@ class ProjectionStep:
 
         if self.shifting:
             t0 = time.perf_counter()
-            # the concentration gradient at r*, where the lists were found (the two
-            # positions differ by ½ Δt² |a|: `isph.physics.shifting`)
+            # the concentration gradient at r_{t+1}, over the lists found at r* (within
+            # their skin: the two positions differ by ½ Δt² |a|)
             dxs, dzs = shifting.shift(x_new, z_new, u_new, w_new, start, index, self.volume,
                                       self.h, self.dx, dt, self.shift_coefficient,
                                       self.shift_max, fluid, free)

@@ -12,8 +12,8 @@ penetration guard's corrections.
 
     python -m tests.validation.waterline [dx] [periods] [amplitude]
 
-(defaults 0.02 m, 8 periods, 0.01 m). About 16 s at dx = 0.02 m, 4 min at 0.01 m (one
-thread). The numbers: docs/validation.md, standing wave.
+(defaults 0.02 m, 8 periods, 0.01 m). Under a minute at dx = 0.02 and 0.01 m alike (one
+thread, numba's cache warm). The numbers: docs/validation.md, standing wave.
 """
 
 import sys
