@@ -79,20 +79,21 @@ def cholesky_banded(ab):
     Cholesky factor L (A = L Lᵀ), column by column, each column's update of the columns
     to its right read and written contiguously. Returns False, with ``ab`` spoilt, if a
     pivot is not positive."""
-    n = ab.shape[0]
-    band = ab.shape[1] - 1
+    n = np.uint64(ab.shape[0])  # unsigned indices: no negative-index check per access
+    band = np.uint64(ab.shape[1] - 1)
+    one = np.uint64(1)
     for j in range(n):
         s = ab[j, 0]
         if not s > 0.0:
             return False
         d = math.sqrt(s)
         ab[j, 0] = d
-        reach = min(band, n - 1 - j)
-        for p in range(1, reach + 1):
+        reach = min(band, n - one - j)
+        for p in range(one, reach + one):
             ab[j, p] /= d
-        for p in range(1, reach + 1):
+        for p in range(one, reach + one):
             lp = ab[j, p]
-            for q in range(p, reach + 1):
+            for q in range(p, reach + one):
                 ab[j + p, q - p] -= ab[j, q] * lp
     return True
 
@@ -100,16 +101,18 @@ def cholesky_banded(ab):
 @njit(cache=True)
 def solve_banded(factor, y):
     """In place: y ← (L Lᵀ)⁻¹ y with L from `cholesky_banded`."""
-    n = factor.shape[0]
-    band = factor.shape[1] - 1
+    n = np.uint64(factor.shape[0])  # unsigned indices: no negative-index check per access
+    band = np.uint64(factor.shape[1] - 1)
+    one = np.uint64(1)
     for j in range(n):  # L v = y, column by column
         yj = y[j] / factor[j, 0]
         y[j] = yj
-        for p in range(1, min(band, n - 1 - j) + 1):
+        for p in range(one, min(band, n - one - j) + one):
             y[j + p] -= factor[j, p] * yj
-    for i in range(n - 1, -1, -1):  # Lᵀ y = v
+    for t in range(n):  # Lᵀ y = v, from the last row up
+        i = n - one - t
         s = y[i]
-        for p in range(1, min(band, n - 1 - i) + 1):
+        for p in range(one, min(band, n - one - i) + one):
             s -= factor[i, p] * y[i + p]
         y[i] = s / factor[i, 0]
 

@@ -228,7 +228,9 @@ BLOCK = 512
 
 @njit(cache=True, inline="always")
 def _block_range(j, m):
-    return j * BLOCK, min(m, (j + 1) * BLOCK)
+    """Rows of block j, as unsigned bounds: numba checks every access through a signed
+    index for a negative value, and the vector loops below ran 2-3 times slower so."""
+    return np.uint64(j * BLOCK), np.uint64(min(m, (j + 1) * BLOCK))
 
 
 @njit(cache=True, parallel=True)
@@ -286,8 +288,8 @@ def _pcg(indptr, indices, data, inv_diag, agg, factor, b, x0, tolerance, max_ite
     (``agg``: the cell of each unknown, ``factor``: A_c's banded Cholesky factor; the
     coarse solve is serial, the rest runs on the threads in blocks of `BLOCK` rows whose
     partial sums are added in block order: the same result on any number of threads).
-    ``indices`` unsigned (a view of the CSR's column indices): numba then skips the
-    negative-index check on every gather, which made the product 2× slower than scipy's.
+    ``indices`` and ``agg`` unsigned (views): numba then skips the negative-index check
+    on every gather, which made the product 2× slower than scipy's.
     Returns (x, iterations, converged).
     """
     m = b.shape[0]
@@ -307,7 +309,7 @@ def _pcg(indptr, indices, data, inv_diag, agg, factor, b, x0, tolerance, max_ite
     while rr > limit and iterations < max_iterations:
         if n_cells > 0:  # coarse correction: rc = A_c⁻¹ R r
             rc[:] = 0.0
-            for i in range(m):
+            for i in range(np.uint64(m)):
                 rc[agg[i]] += r[i]
             coarse_grid.solve_banded(factor, rc)
         for j in prange(nb):  # z = M⁻¹ r and r·z
@@ -323,8 +325,10 @@ def _pcg(indptr, indices, data, inv_diag, agg, factor, b, x0, tolerance, max_ite
         rz_new = _ordered_sum(part)
         beta = rz_new / rz if iterations > 0 else 0.0
         rz = rz_new
-        for i in prange(m):
-            p[i] = zr[i] + beta * p[i]
+        for j in prange(nb):
+            i0, i1 = _block_range(j, m)
+            for i in range(i0, i1):
+                p[i] = zr[i] + beta * p[i]
         for j in prange(nb):  # q = A p and p·q
             i0, i1 = _block_range(j, m)
             sp_ = 0.0
@@ -402,7 +406,7 @@ def solve(A, b, x0, tolerance=1e-6, max_iterations=1000, method="cg",
                 agg, factor = grid
         t1 = time.perf_counter()
         x, iterations, converged = _pcg(
-            indptr, indices, A.data, inv, agg, factor,
+            indptr, indices, A.data, inv, agg.view(np.uint64), factor,
             np.asarray(b, dtype=np.float64), np.asarray(x0, dtype=np.float64),
             float(tolerance), int(max_iterations))
     else:

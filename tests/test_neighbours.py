@@ -87,7 +87,7 @@ def test_kernel_pairs_carry_the_kernel_of_each_pair():
     pairs = kernel_pairs(x, z, active, 2 * h, h)
     start, index = find_neighbours(x, z, active, 2 * h)
     assert np.array_equal(pairs.start, start) and np.array_equal(pairs.index, index)
-    owner = np.repeat(np.arange(x.size), np.diff(start))
+    owner = np.repeat(np.arange(x.size), np.diff(start).astype(np.int64))
     r = np.hypot(x[owner] - x[index], z[owner] - z[index])
     np.testing.assert_allclose(pairs.w, [w(q, h) for q in r], rtol=1e-12)
     moving = r > 0

@@ -27,6 +27,9 @@ def strain_rate(x, z, u, w, rho, pairs, mass, targets):
     sxx = np.zeros(n)
     sxz = np.zeros(n)
     szz = np.zeros(n)
+    vol = np.empty(n)  # V_b = m/ρ_b once per particle, not once per pair (the same bits)
+    for b in prange(n):
+        vol[b] = mass / rho[b]
     for a in prange(n):
         if not targets[a]:
             continue
@@ -38,7 +41,7 @@ def strain_rate(x, z, u, w, rho, pairs, mass, targets):
             b = index[k]
             rx = x[a] - x[b]
             rz = z[a] - z[b]
-            f = mass / rho[b] * fk[k]
+            f = vol[b] * fk[k]
             du = u[b] - u[a]
             dw = w[b] - w[a]
             dudx += f * du * rx
@@ -79,6 +82,15 @@ def stress_divergence(x, z, txx, txz, tzz, rho, pairs, mass, targets):
     n = x.shape[0]
     ax = np.zeros(n)
     az = np.zeros(n)
+    # τ_a/ρ_a² + τ_b/ρ_b² with τ/ρ stored: (τ/ρ)_a/ρ_a + (τ/ρ)_b/ρ_b; each particle's
+    # (τ/ρ)/ρ once, not once per pair (the same bits, without six divisions per pair)
+    qxx = np.empty(n)
+    qxz = np.empty(n)
+    qzz = np.empty(n)
+    for b in prange(n):
+        qxx[b] = txx[b] / rho[b]
+        qxz[b] = txz[b] / rho[b]
+        qzz[b] = tzz[b] / rho[b]
     for a in prange(n):
         if not targets[a]:
             continue
@@ -89,10 +101,9 @@ def stress_divergence(x, z, txx, txz, tzz, rho, pairs, mass, targets):
             rx = x[a] - x[b]
             rz = z[a] - z[b]
             f = mass * fk[k]
-            # τ_a/ρ_a² + τ_b/ρ_b² with τ/ρ stored: (τ/ρ)_a/ρ_a + (τ/ρ)_b/ρ_b
-            cxx = txx[a] / rho[a] + txx[b] / rho[b]
-            cxz = txz[a] / rho[a] + txz[b] / rho[b]
-            czz = tzz[a] / rho[a] + tzz[b] / rho[b]
+            cxx = qxx[a] + qxx[b]
+            cxz = qxz[a] + qxz[b]
+            czz = qzz[a] + qzz[b]
             sx += f * (cxx * rx + cxz * rz)
             sz += f * (cxz * rx + czz * rz)
         ax[a] = sx
