@@ -38,6 +38,19 @@ def w(r, h):
 
 
 @njit(cache=True, inline="always")
+def w_and_dw_dr(r, h):
+    """(W, ∂W/∂r) at once, 1/m² and 1/m³, for the pair loops: q = r/h as one
+    multiplication by 1/h, and the powers of (2 − q)₊ and (1 − q)₊ shared."""
+    inv_h = 1.0 / h
+    q = r * inv_h
+    a = max(0.0, 2.0 - q)
+    b = max(0.0, 1.0 - q)
+    s = sigma(h)
+    return (s * 0.25 * (a * a * a - 4.0 * b * b * b),
+            s * inv_h * 0.75 * (4.0 * b * b - a * a))
+
+
+@njit(cache=True, inline="always")
 def dw_dr(r, h):
     """Radial derivative ∂W/∂r, 1/m³ (≤ 0): (3σ/4h) [4 (1 − q)₊² − (2 − q)₊²]."""
     q = r / h

@@ -30,7 +30,7 @@ from typing import NamedTuple
 import numpy as np
 from numba import njit, prange
 
-from .kernels import dw_dr, w
+from .kernels import w_and_dw_dr
 
 REACH = 2  # cells of side radius / REACH; a particle's block is (2 REACH + 1)² cells
 
@@ -147,8 +147,9 @@ def _pairs(x, z, cell, cell_start, order, nx, nz, radius, h):
         if kernel:
             for i in range(count[a + 1] - s0):
                 r = math.sqrt(d2buf[o + i])
-                wk[s0 + i] = w(r, h)
-                fk[s0 + i] = dw_dr(r, h) / r if r > 0.0 else 0.0
+                wr, dwr = w_and_dw_dr(r, h)
+                wk[s0 + i] = wr
+                fk[s0 + i] = dwr / r if r > 0.0 else 0.0
     return count, index, wk, fk
 
 

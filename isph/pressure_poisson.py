@@ -43,7 +43,7 @@ def _k(rx, rz, rho_a, rho_b, mass, f, eta2):
     """k_ab from r_ab = (rx, rz) and f = W'(r_ab)/r_ab (`isph.neighbours.Pairs`)."""
     r2 = rx * rx + rz * rz
     s = rho_a + rho_b
-    return -mass * 8.0 / (s * s) * r2 * f / (r2 + eta2)
+    return -mass * 8.0 * r2 * f / (s * s * (r2 + eta2))  # one division a pair
 
 
 @njit(cache=True, parallel=True)

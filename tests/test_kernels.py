@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from isph.kernels import dw_dr, w
+from isph.kernels import dw_dr, w, w_and_dw_dr
 
 
 @pytest.mark.parametrize("h_factor", [1.2, 1.3])
@@ -47,3 +47,14 @@ def test_compact_support_and_continuity():
     # continuous at q = 1
     assert abs(w(h * (1 - 1e-9), h) - w(h * (1 + 1e-9), h)) < 1e-6 * w(h, h)
     assert abs(dw_dr(h * (1 - 1e-9), h) - dw_dr(h * (1 + 1e-9), h)) < 1e-6 * abs(dw_dr(h, h))
+
+
+def test_the_pair_loops_kernel_is_w_and_its_derivative():
+    """`w_and_dw_dr` (the pair loops' form, with 1/h multiplied) gives W and ∂W/∂r to
+    round-off over the support and beyond, and exactly zero from r = 2h on."""
+    h = 0.012
+    for r in np.linspace(0.0, 2.5 * h, 251):
+        wr, dwr = w_and_dw_dr(r, h)
+        assert abs(wr - w(r, h)) <= 1e-14 * w(0.0, h)
+        assert abs(dwr - dw_dr(r, h)) <= 1e-14 * abs(dw_dr(h, h))
+    assert w_and_dw_dr(2 * h, h) == (0.0, 0.0) and w_and_dw_dr(3 * h, h) == (0.0, 0.0)

@@ -16,7 +16,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ..kernels import dw_dr, w
+from ..kernels import w, w_and_dw_dr
 
 
 @njit(cache=True, parallel=True)
@@ -25,7 +25,7 @@ def shift(x, z, u, v, start, index, volume, h, dx, dt, coefficient, max_shift, t
     n = x.shape[0]
     sx_out = np.zeros(n)
     sz_out = np.zeros(n)
-    w_dx = w(dx, h)
+    inv_w_dx = 1.0 / w(dx, h)  # reciprocals out of the pair loop: one division a pair
     for a in prange(n):
         if not targets[a]:
             continue
@@ -38,8 +38,9 @@ def shift(x, z, u, v, start, index, volume, h, dx, dt, coefficient, max_shift, t
             r = math.sqrt(rx * rx + rz * rz)
             if r <= 0.0:
                 continue
-            ratio = w(r, h) / w_dx
-            f = volume * (1.0 + 0.2 * ratio * ratio * ratio * ratio) * dw_dr(r, h) / r
+            wr, dwr = w_and_dw_dr(r, h)
+            ratio = wr * inv_w_dx
+            f = volume * (1.0 + 0.2 * ratio * ratio * ratio * ratio) * dwr / r
             gx += f * rx
             gz += f * rz
         d = coefficient * h * math.hypot(u[a], v[a]) * dt

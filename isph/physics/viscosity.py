@@ -28,8 +28,8 @@ def viscous_acceleration(x, z, u, v, rho, nu, pairs, mass, h, targets):
             rx = x[a] - x[b]
             rz = z[a] - z[b]
             r2 = rx * rx + rz * rz
-            f = (mass * 2.0 * (nu[a] + nu[b]) / (rho[a] + rho[b])
-                 * r2 * fk[k] / (r2 + eta2))
+            f = (mass * 2.0 * (nu[a] + nu[b]) * r2 * fk[k]  # one division a pair
+                 / ((rho[a] + rho[b]) * (r2 + eta2)))
             sx += f * (u[a] - u[b])
             sz += f * (v[a] - v[b])
         ax[a] = sx
