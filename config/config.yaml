@@ -23,9 +23,10 @@ baseline: porous
 # `repeats` (a workflow key, not a scene key): runs of every design, r0 as drawn and
 # repeat k with its fluid lattice perturbed by at most 0.01 dx (scene seed k); the
 # summary's 95 % intervals pool the waves of all repeats. One paper run per design costs
-# about 4-5 CPU-minutes, and three repeats took 19 min 50 s on a 2-core machine, with no
-# margin under the 20 minutes the default should take, so the default keeps one repeat
-# (its intervals rest on the five waves of that run).
+# about 4-5 CPU-minutes, and three repeats took 19 min 50 s and 23 min 2 s on 2-core
+# machines (the second a slower one, with a faster solver), at or over the 20 minutes the
+# default should take, so the default keeps one repeat (its intervals rest on the five
+# waves of that run).
 presets:
   paper: {dx: 0.01, duration: 13.0, repeats: 1}
   quick: {dx: 0.02, duration: 13.0, repeats: 3}
