@@ -106,7 +106,7 @@ def _pairs(x, z, cell, cell_start, order, nx, nz, radius, h):
         bound[a + 1] = t
     for a in range(n):
         bound[a + 1] += bound[a]
-    buf = np.empty(bound[n], np.int64)
+    buf = np.empty(bound[n], np.uint64)
     d2buf = np.empty(bound[n])
     count = np.zeros(n + 1, np.uint64)
     r2max = radius * radius
@@ -134,7 +134,7 @@ def _pairs(x, z, cell, cell_start, order, nx, nz, radius, h):
         count[a + 1] = k - bound[a]
     for a in range(n):
         count[a + 1] += count[a]
-    index = np.empty(count[n], np.int64)
+    index = np.empty(count[n], np.uint64)
     kernel = h > 0.0
     n_kernel = count[n] if kernel else np.uint64(0)
     wk = np.empty(n_kernel)
@@ -168,12 +168,11 @@ def _search(x, z, active, radius, h):
     z = np.ascontiguousarray(z, dtype=np.float64)
     active = np.ascontiguousarray(active, dtype=np.bool_)
     cell, cell_start, order, nx, nz = _bin(x, z, active, radius / REACH)
-    start, index, wk, fk = _pairs(x, z, cell, cell_start.view(np.uint64),
-                                  order.view(np.uint64), nx, nz, radius, float(h))
-    # unsigned: numba checks every gather x[index[k]] through a signed index for a
+    # unsigned lists: numba checks every gather x[index[k]] through a signed index for a
     # negative value (Python's wrap-around); through an unsigned one it does not, and a
     # pair loop such as ∇·u then runs 2.5-3.5 times faster, with the same bits
-    return start, index.view(np.uint64), wk, fk
+    return _pairs(x, z, cell, cell_start.view(np.uint64), order.view(np.uint64), nx, nz,
+                  radius, float(h))
 
 
 class Pairs(NamedTuple):
