@@ -26,6 +26,7 @@ the wall (1.5 dx in 6 s of still water, which then went unstable).
 The README's "The method" lists these choices and why.
 """
 
+import math
 import time
 
 import numpy as np
@@ -54,6 +55,18 @@ def has_neighbour(flag, start, index):
                 out[a] = True
                 break
     return out
+
+
+@njit(cache=True)
+def largest_acceleration(u_new, w_new, u, w, fluid, dt):
+    """max |u_new − u| / Δt over the fluid particles (m/s², 0 without fluid): the
+    projection's acceleration, for the force criterion of the next step, in one pass
+    instead of four temporary arrays."""
+    a_max = 0.0
+    for i in range(fluid.shape[0]):
+        if fluid[i]:
+            a_max = max(a_max, math.hypot(u_new[i] - u[i], w_new[i] - w[i]) / dt)
+    return a_max
 
 
 class Timers(dict):
@@ -315,8 +328,7 @@ class ProjectionStep:
         if moving is not None:
             x_new[mover] = xs[mover]
             u_new[mover] = u_mover
-        acc = np.hypot(u_new - P.u, w_new - P.w)[fluid] / dt
-        self.a_max = float(acc.max()) if acc.size else 0.0
+        self.a_max = largest_acceleration(u_new, w_new, P.u, P.w, fluid, dt)
         T.add("correction", time.perf_counter() - t0)
 
         if self.shifting:

@@ -237,11 +237,13 @@ def _block_range(j, m):
 def _diagonal(indptr, indices, data):
     """The diagonal of a CSR matrix (unsigned index views), zero where a row has none."""
     m = indptr.shape[0] - 1
-    out = np.zeros(m)
+    out = np.empty(m)
     for i in prange(m):
+        s = 0.0
         for k in range(indptr[i], indptr[i + 1]):
             if indices[k] == i:
-                out[i] += data[k]
+                s += data[k]
+        out[i] = s
     return out
 
 
