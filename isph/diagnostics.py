@@ -49,31 +49,35 @@ def surface_elevation(x, z, gauge_x, dx):
     particle or a droplet thrown off the surface is not the surface."""
     out = np.full(len(gauge_x), np.nan)
     for i, xg in enumerate(gauge_x):
-        near = (x >= xg - 2 * dx) & (x <= xg + 2 * dx)
-        if not np.any(near):
+        near = np.flatnonzero((x >= xg - 2 * dx) & (x <= xg + 2 * dx))
+        if not near.size:
             continue
-        top = _column_top(z[near], 1.5 * dx) + 1e-12
-        left = (x >= xg - 1.5 * dx) & (x < xg) & (z <= top)
-        right = (x >= xg) & (x <= xg + 1.5 * dx) & (z <= top)
+        xn, zn = x[near], z[near]  # the tests below on these few particles only
+        top = _column_top(zn, 1.5 * dx) + 1e-12
+        left = (xn >= xg - 1.5 * dx) & (xn < xg) & (zn <= top)
+        right = (xn >= xg) & (xn <= xg + 1.5 * dx) & (zn <= top)
         if np.any(left) and np.any(right):
-            il = np.flatnonzero(left)[np.argmax(z[left])]
-            ir = np.flatnonzero(right)[np.argmax(z[right])]
-            s = (xg - x[il]) / (x[ir] - x[il])
-            out[i] = z[il] + s * (z[ir] - z[il]) + 0.5 * dx
+            il = np.flatnonzero(left)[np.argmax(zn[left])]
+            ir = np.flatnonzero(right)[np.argmax(zn[right])]
+            s = (xg - xn[il]) / (xn[ir] - xn[il])
+            out[i] = zn[il] + s * (zn[ir] - zn[il]) + 0.5 * dx
         elif np.any(left) or np.any(right):
-            out[i] = z[left | right].max() + 0.5 * dx
+            out[i] = zn[left | right].max() + 0.5 * dx
     return out
 
 
 def probe_pressure(x, z, p, px, pz, h):
     """Shepard-interpolated pressure (Pa) at each probe (px, pz)."""
     out = np.full(len(px), np.nan)
+    reach = SUPPORT * h
     for i, (xp, zp) in enumerate(zip(px, pz)):
-        r = np.hypot(x - xp, z - zp)
-        near = r < SUPPORT * h
+        # the distances only within the square around the probe that holds its support
+        box = np.flatnonzero((np.abs(x - xp) < reach) & (np.abs(z - zp) < reach))
+        r = np.hypot(x[box] - xp, z[box] - zp)
+        near = r < reach
         if np.any(near):
             wgt = _kernel_weights(r[near], h)
             s = wgt.sum()
             if s > 0:
-                out[i] = float((wgt * p[near]).sum() / s)
+                out[i] = float((wgt * p[box[near]]).sum() / s)
     return out

@@ -45,6 +45,7 @@ PARTICLE_VARS = {
 
 
 # the nominal epoch of the time coordinate: t = 0 of every run, not a calendar date
+GAUGE_BLOCK = 100  # gauge samples written to the file at a time (1 s at the usual 10 ms)
 TIME_REFERENCE = "2000-01-01 00:00:00"
 TIME_UNITS = f"seconds since {TIME_REFERENCE}"
 
@@ -101,6 +102,7 @@ class RunWriter:
                 path.unlink()
         self.n_total = particles.n_total
         self.scene = scene
+        self._gauge_buffer = []  # gauge samples not yet written (`gauges`)
         if resume_from is not None:
             for key in self.part:
                 shutil.copyfile(Path(resume_from) / f"{key}.nc", self.part[key])
@@ -235,21 +237,37 @@ class RunWriter:
     def gauges(self, t, eta, probe_p, overtopping_volume=0.0, overtopping_rate=0.0,
                returned_volume=0.0):
         """Append one sample of the gauges (m), probes (Pa), overtopping and the volume
-        returned to the flume at time t."""
+        returned to the flume at time t. The samples are kept in memory and written
+        `GAUGE_BLOCK` at a time (and before every checkpoint and at the end): writing
+        each sample to its six variables took about 2 ms, a tenth of a step's cost."""
+        self._gauge_buffer.append((t, np.asarray(eta, dtype=float),
+                                   np.asarray(probe_p, dtype=float), overtopping_volume,
+                                   overtopping_rate, returned_volume))
+        if len(self._gauge_buffer) >= GAUGE_BLOCK:
+            self._write_gauges()
+
+    def _write_gauges(self):
+        """Write the buffered gauge samples to the gauges file, as one block."""
+        buf = self._gauge_buffer
+        if not buf:
+            return
         ds = self.gds
-        k = self.n_gauge_samples
-        ds.variables["time"][k] = t
-        if len(eta):
-            ds.variables["eta"][:, k] = eta
-        if len(probe_p):
-            ds.variables["p"][:, k] = probe_p
-        ds.variables["overtopping_volume"][k] = overtopping_volume
-        ds.variables["overtopping_rate"][k] = overtopping_rate
-        ds.variables["returned_volume"][k] = returned_volume
-        self.n_gauge_samples += 1
+        k0 = self.n_gauge_samples
+        k1 = k0 + len(buf)
+        ds.variables["time"][k0:k1] = [b[0] for b in buf]
+        if buf[0][1].size:
+            ds.variables["eta"][:, k0:k1] = np.stack([b[1] for b in buf], axis=1)
+        if buf[0][2].size:
+            ds.variables["p"][:, k0:k1] = np.stack([b[2] for b in buf], axis=1)
+        ds.variables["overtopping_volume"][k0:k1] = [b[3] for b in buf]
+        ds.variables["overtopping_rate"][k0:k1] = [b[4] for b in buf]
+        ds.variables["returned_volume"][k0:k1] = [b[5] for b in buf]
+        self.n_gauge_samples = k1
+        buf.clear()
 
     def checkpoint(self, state):
         """Save a checkpoint: both partial files as they stand and the solver ``state``."""
+        self._write_gauges()
         for ds in (self.pds, self.gds):
             ds.sync()
         root = self.dir / "checkpoint"
@@ -274,6 +292,7 @@ class RunWriter:
     def finish(self, metadata, keep_checkpoint=False):
         """Write the run's metadata, close and give both files their final names; the
         checkpoints are removed unless ``keep_checkpoint``."""
+        self._write_gauges()
         for ds in (self.pds, self.gds):
             for key, value in metadata.items():
                 ds.setncattr(key, value)

@@ -114,11 +114,16 @@ def test_killed_run_leaves_nothing_complete_and_resume_matches(tmp_path, tank_sc
     for name in ("x", "z", "u", "w", "p"):
         a, b = getattr(resumed.particles, name), getattr(whole.particles, name)
         assert np.abs(a - b).max() <= (1e-9 if name in "xz" else 1e-6)
-    r, _ = io.open_run(out)
-    w, _ = io.open_run(tmp_path / "whole")
+    r, rg = io.open_run(out)
+    w, wg = io.open_run(tmp_path / "whole")
     np.testing.assert_array_equal(r.time.values, w.time.values)
     for name in ("x", "z", "p"):
         np.testing.assert_allclose(r[name].values, w[name].values, atol=1e-6, rtol=0)
+    # the gauge samples are written in blocks (io.GAUGE_BLOCK) and at each checkpoint:
+    # the resumed record has every sample once, as the uninterrupted one
+    assert rg.sizes["time"] == wg.sizes["time"] == 101
+    np.testing.assert_allclose(rg.time.values, np.arange(101) * 0.01, atol=1e-12)
+    np.testing.assert_allclose(rg.eta.values, wg.eta.values, atol=1e-6, rtol=0)
     assert not (out / "checkpoint").exists()
 
 
