@@ -22,14 +22,17 @@ baseline: porous
 # duration; `quick` the same 13 s at twice the spacing (a quarter of the particles).
 # `repeats` (a workflow key, not a scene key): runs of every design, r0 as drawn and
 # repeat k with its fluid lattice perturbed by at most 0.01 dx (scene seed k); the
-# summary's 95 % intervals pool the waves of all repeats. One paper run per design costs
-# about 4-5 CPU-minutes, and three repeats took 19 min 50 s and 23 min 2 s on 2-core
-# machines (the second a slower one, with a faster solver), at or over the 20 minutes the
-# default should take, so the default keeps one repeat (its intervals rest on the five
-# waves of that run).
+# summary's 95 % intervals pool the waves of all repeats (3 x 5 waves per design).
+# time_step: 1.5 times the scenes' default CFL number, force factor and cap (0.002 s):
+# steps land on the 10-ms gauge samples in equal parts, so a cap of 3 ms gives four steps of
+# 2.5 ms a sample instead of five of 2 ms, 1.25 times fewer steps, with the paper preset's
+# three-repeat answer unchanged within its intervals (docs/validation.md, "The time step
+# at dx = 0.01 m, three repeats"). One paper run costs about 3 CPU-minutes.
 presets:
-  paper: {dx: 0.01, duration: 13.0, repeats: 1}
-  quick: {dx: 0.02, duration: 13.0, repeats: 3}
+  paper: {dx: 0.01, duration: 13.0, repeats: 3,
+          time_step: {cfl: 0.375, force_factor: 0.375, dt_max: 0.003}}
+  quick: {dx: 0.02, duration: 13.0, repeats: 3,
+          time_step: {cfl: 0.375, force_factor: 0.375, dt_max: 0.003}}
 
 # The preset `snakemake --cores 2` runs; `--config preset=quick` picks another. The default
 # is the paper's resolution: its three designs (about 16,000 particles each) took 7 min 36 s
@@ -60,7 +63,8 @@ dask:
 # below over the resolution series (dx, m; the three finest give the observed order, the
 # Richardson-extrapolated value and the GCI), and at the coarsest dx the time-step factors
 # (each multiplies time_step.cfl, force_factor and dt_max together; the scene schema caps cfl
-# and force_factor at 0.5, so 2 is the most with the default 0.25) and the PPE tolerances
+# and force_factor at 0.5, so 4/3 is the most with the presets' 0.375: 1.333 gives steps of
+# 3.33 ms, three a gauge sample) and the PPE tolerances
 # (pressure_solver.tolerance). Factor 1 and the scene's own tolerance (1e-6) are the coarsest
 # resolution case. A case whose scene is a preset's (dx 0.02 = quick, dx 0.01 = paper) takes
 # that preset's run instead of running it again (reuse_runs).
@@ -68,7 +72,7 @@ dask:
 study:
   designs: [porous, vertical]
   resolutions: [0.02, 0.015, 0.01]
-  time_step_factors: [0.5, 1.0, 2.0]
+  time_step_factors: [0.5, 1.0, 1.333]
   tolerances: [1.0e-4, 1.0e-6, 1.0e-8]
   reuse_runs: true
 

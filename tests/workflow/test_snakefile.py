@@ -19,11 +19,13 @@ def test_the_default_preset_is_paper_and_plans_every_design():
     proc = snakemake("-n", "--forceall", "--cores", "2")
     assert proc.returncode == 0, proc.output
     for name in DESIGNS:
-        for f in ("scene.yaml", "particles.nc", "gauges.nc", "simulate.log", "benchmark.tsv"):
-            assert f"results/paper/{name}/r0/{f}" in proc.output
+        for repeat in ("r0", "r1", "r2"):  # the paper preset's three repeats
+            for f in ("scene.yaml", "particles.nc", "gauges.nc", "simulate.log",
+                      "benchmark.tsv"):
+                assert f"results/paper/{name}/{repeat}/{f}" in proc.output
     assert "results/paper/summary/overtopping.csv" in proc.output
     assert "results/paper/figures/fig11_overtopping.pdf" in proc.output
-    assert job_counts(proc.output) == {"prepare_scene": 3, "simulate": 3, "analyse": 1,
+    assert job_counts(proc.output) == {"prepare_scene": 9, "simulate": 9, "analyse": 1,
                                        "figure_setups": 1, "figures": 1, "all": 1}
 
 
@@ -102,7 +104,7 @@ def test_adding_a_design_is_a_scene_file_and_one_config_line(tmp_path):
     # four designs: velocity Figs. 2-5, then pressure from Fig. 6
     assert "results/paper/figures/fig05_velocity_rubble.png" in proc.output
     assert "results/paper/figures/fig06_pressure_porous.png" in proc.output
-    assert job_counts(proc.output)["simulate"] == 4
+    assert job_counts(proc.output)["simulate"] == 4 * 3  # four designs, three repeats each
 
     # the new design's scene is made and validated with the preset applied
     proc = snakemake("--cores", "1", "results/paper/rubble/r0/scene.yaml", cwd=wf)
@@ -110,4 +112,5 @@ def test_adding_a_design_is_a_scene_file_and_one_config_line(tmp_path):
     made = yaml.safe_load((wf / "results/paper/rubble/r0/scene.yaml").read_text())
     assert made["name"] == "rubble" and made["dx"] == 0.01 and made["duration"] == 13.0
     assert made["porous"][0]["drag_coefficient"] == 2.5
-    assert made["time_step"]["cfl"] == 0.25  # defaults filled in
+    assert made["time_step"]["cfl"] == 0.375  # the preset's step
+    assert made["time_step"]["dt_min"] == 1.0e-6  # defaults filled in

@@ -14,13 +14,13 @@ from isph.io import open_dataset
 from .helpers import ROOT, job_counts, snakemake, workflow_copy
 
 CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
-CASES = ["dx0.02", "dx0.015", "dx0.01", "dt0.5", "dt2", "tol1e-04", "tol1e-08"]
+CASES = ["dx0.02", "dx0.015", "dx0.01", "dt0.5", "dt1.333", "tol1e-04", "tol1e-08"]
 
 
 def test_the_study_config():
     assert CONFIG["study"] == {"designs": ["porous", "vertical"],
                                "resolutions": [0.02, 0.015, 0.01],
-                               "time_step_factors": [0.5, 1.0, 2.0],
+                               "time_step_factors": [0.5, 1.0, 1.333],
                                "tolerances": [1.0e-4, 1.0e-6, 1.0e-8], "reuse_runs": True}
 
 
@@ -73,9 +73,9 @@ BAD_STUDY = [
      "config: study.tolerance: unknown key (did you mean 'tolerances'?)"),
     ({"study": {"tolerances": [0.5]}},
      "config: study.tolerances[0]: 0.5 is greater than the maximum of 0.1"),
-    ({"study": {"time_step_factors": [0.5, 4.0]}},
-     "config: study.time_step_factors[1] (case dt4) applied to config/designs/porous.yaml "
-     "with preset 'paper': time_step.cfl: 1.0 is greater than the maximum of 0.5"),
+    ({"study": {"time_step_factors": [0.5, 2.0]}},
+     "config: study.time_step_factors[1] (case dt2) applied to config/designs/porous.yaml "
+     "with preset 'paper': time_step.cfl: 0.75 is greater than the maximum of 0.5"),
     ({"study": {"designs": ["porous", "rubble"]}},
      "config: study.designs[1]: 'rubble' is not one of the designs (porous, vertical, "
      "sloping)"),
