@@ -35,8 +35,9 @@ presets:
           time_step: {cfl: 0.375, force_factor: 0.375, dt_max: 0.003}}
 
 # The preset `snakemake --cores 2` runs; `--config preset=quick` picks another. The default
-# is the paper's resolution: its three designs (about 16,000 particles each) took 7 min 36 s
-# on a 2-core machine, within the 20 that the default should need there.
+# is the paper's resolution: its nine runs (three designs of about 16,000 particles, three
+# repeats each) took 13 min 46 s from a fresh checkout on a 2-core machine, within the 20
+# that the default should need there.
 preset: paper
 
 # Threads per job. With --cores 2 and simulate: 1 two designs run side by side; with
