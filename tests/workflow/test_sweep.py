@@ -19,9 +19,10 @@ def test_the_shipped_sweeps_plan_their_points():
     # freeboard: 4 crest levels of the caisson and of the porous design, the 0.02 m ones
     # being the designs as they stand; armour slope: 4 slopes, 1:1.5 the porous design
     # itself; wave height: 4 heights of both, 0.105 m the designs themselves
+    # each point with the paper preset's three repeats
     counts = job_counts(proc.output)
-    assert counts["simulate_sweep"] == 3 + 3 + 3 + 3 + 3
-    assert counts["simulate"] == 2  # the designs' own runs, r0 of porous and vertical
+    assert counts["simulate_sweep"] == 3 * (3 + 3 + 3 + 3 + 3)
+    assert counts["simulate"] == 2 * 3  # the designs' own runs, porous and vertical r0-r2
     assert counts["sweep_analyse"] == 3
     for point in ("vertical@crest_level=0", "porous@crest_level=0.06",
                   "porous@armour_slope=3", "vertical@height=0.12"):
