@@ -29,14 +29,13 @@ from numba import njit
 @njit(cache=True)
 def aggregate(x, z, cell):
     """Cell of each unknown at (x, z) (m) on a grid of side ``cell`` (m), numbered along
-    the shorter side first. Returns (aggregate per unknown, unsigned as the index views,
-    and the number of cells)."""
+    the shorter side first. Returns (aggregate per unknown, number of cells)."""
     m = x.shape[0]
     x0 = x.min()
     z0 = z.min()
     nx = int((x.max() - x0) / cell) + 1
     nz = int((z.max() - z0) / cell) + 1
-    agg = np.empty(m, np.uint64)
+    agg = np.empty(m, np.int64)
     for i in range(m):
         cx = int((x[i] - x0) / cell)
         cz = int((z[i] - z0) / cell)
@@ -46,28 +45,25 @@ def aggregate(x, z, cell):
 
 @njit(cache=True)
 def bandwidth(indptr, indices, agg):
-    """Largest |c_i − c_j| over the matrix entries (i, j): A_c's half-bandwidth
-    (``agg`` unsigned, as the index views: no negative-index check per gather)."""
-    b = np.uint64(0)
-    for i in range(np.uint64(agg.shape[0])):
-        ci = agg[i]
-        for k in range(indptr[i], indptr[i + np.uint64(1)]):
-            cj = agg[indices[k]]
-            b = max(b, ci - cj if ci >= cj else cj - ci)
-    return int(b)
+    """Largest |c_i − c_j| over the matrix entries (i, j): A_c's half-bandwidth."""
+    b = 0
+    for i in range(agg.shape[0]):
+        for k in range(indptr[i], indptr[i + 1]):
+            b = max(b, abs(agg[i] - agg[indices[k]]))
+    return b
 
 
 @njit(cache=True)
 def coarse_matrix(indptr, indices, data, agg, n_cells, band):
     """A_c = R A Rᵀ in lower banded storage by columns, ``ab[j, d] = A_c[j + d, j]``
     (each column's band contiguous, for the factor and the solves); empty cells get a
-    unit diagonal. ``agg`` unsigned, as the index views."""
+    unit diagonal."""
     ab = np.zeros((n_cells, band + 1))
     used = np.zeros(n_cells, np.bool_)
-    for i in range(np.uint64(agg.shape[0])):
+    for i in range(agg.shape[0]):
         ci = agg[i]
         used[ci] = True
-        for k in range(indptr[i], indptr[i + np.uint64(1)]):
+        for k in range(indptr[i], indptr[i + 1]):
             cj = agg[indices[k]]
             if ci >= cj:
                 ab[cj, ci - cj] += data[k]

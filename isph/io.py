@@ -44,8 +44,9 @@ PARTICLE_VARS = {
 }
 
 
-# the nominal epoch of the time coordinate: t = 0 of every run, not a calendar date
 GAUGE_BLOCK = 100  # gauge samples written to the file at a time (1 s at the usual 10 ms)
+
+# the nominal epoch of the time coordinate: t = 0 of every run, not a calendar date
 TIME_REFERENCE = "2000-01-01 00:00:00"
 TIME_UNITS = f"seconds since {TIME_REFERENCE}"
 

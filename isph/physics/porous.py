@@ -58,12 +58,7 @@ def drag_rates(x, z, rates):
     a = np.zeros(x.shape[0])
     b = np.zeros(x.shape[0])
     for polygon, a_zone, b_zone in rates:
-        # the polygon test only on the particles within its bounding box (a zone holds
-        # a tenth of the paper case's fluid): outside the box no edge is crossed an odd
-        # number of times
-        (x0, z0), (x1, z1) = polygon.min(axis=0), polygon.max(axis=0)
-        near = np.flatnonzero((x >= x0) & (x <= x1) & (z >= z0) & (z <= z1))
-        inside = near[points_in_polygon(x[near], z[near], polygon)]
+        inside = points_in_polygon(x, z, polygon)
         a[inside] = a_zone
         b[inside] = b_zone
     return a, b
