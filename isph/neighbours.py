@@ -106,7 +106,7 @@ def _pairs(x, z, cell, cell_start, order, nx, nz, radius, h):
         bound[a + 1] = t
     for a in range(n):
         bound[a + 1] += bound[a]
-    buf = np.empty(bound[n], np.uint64)
+    buf = np.empty(bound[n], np.uint32)  # particle numbers fit in 32 bits
     d2buf = np.empty(bound[n])
     count = np.zeros(n + 1, np.uint64)
     r2max = radius * radius
@@ -134,7 +134,7 @@ def _pairs(x, z, cell, cell_start, order, nx, nz, radius, h):
         count[a + 1] = k - bound[a]
     for a in range(n):
         count[a + 1] += count[a]
-    index = np.empty(count[n], np.uint64)
+    index = np.empty(count[n], np.uint32)
     kernel = h > 0.0
     n_kernel = count[n] if kernel else np.uint64(0)
     wk = np.empty(n_kernel)
@@ -156,7 +156,9 @@ def _pairs(x, z, cell, cell_start, order, nx, nz, radius, h):
 def find_neighbours(x, z, active, radius):
     """All pairs closer than ``radius`` (m) among active particles.
 
-    Returns ``(start, index)``: unsigned 64-bit CSR arrays, ``start`` of length N + 1.
+    Returns ``(start, index)``: unsigned CSR arrays, ``start`` (64-bit) of length N + 1
+    and ``index`` (32-bit: every pair loop reads it, and half the bytes cost less
+    memory traffic for the same bits).
     """
     start, index, _, _ = _search(x, z, active, radius, 0.0)
     return start, index
