@@ -58,15 +58,22 @@ def coarse_matrix(indptr, indices, data, agg, n_cells, band):
     """A_c = R A Rᵀ in lower banded storage by columns, ``ab[j, d] = A_c[j + d, j]``
     (each column's band contiguous, for the factor and the solves); empty cells get a
     unit diagonal."""
-    ab = np.zeros((n_cells, band + 1))
+    width = band + 1
+    # the entries above the band's diagonal (ci < cj: their transposes are summed) go to
+    # one spare slot past the end instead of through a branch, which was mispredicted for
+    # about half of them (0.51 against 0.77 ms on the paper case, the same sums in the
+    # same order)
+    flat = np.zeros(n_cells * width + 1)
+    spare = n_cells * width
     used = np.zeros(n_cells, np.bool_)
     for i in range(agg.shape[0]):
         ci = agg[i]
         used[ci] = True
         for k in range(indptr[i], indptr[i + 1]):
             cj = agg[indices[k]]
-            if ci >= cj:
-                ab[cj, ci - cj] += data[k]
+            slot = cj * width + (ci - cj)
+            flat[slot if ci >= cj else spare] += data[k]
+    ab = flat[:spare].reshape((n_cells, width))
     for c in range(n_cells):
         if not used[c]:
             ab[c, 0] = 1.0
