@@ -208,16 +208,36 @@ def assemble(x, z, rho, p_known, source, unknown, pairs, mass, h, extrap=None,
 
 
 class SolveStats:
-    """What the last solve cost: iterations, relative residual, seconds in setup and solve."""
+    """What the last solve cost: iterations, relative residual, seconds in setup and solve.
 
-    __slots__ = ("iterations", "residual", "setup_s", "solve_s", "converged")
+    ``residual`` is the true relative residual |b − A P|/|b|. The conjugate gradients stop
+    on the recursively updated one, so the true one costs a matrix-vector product more
+    (0.2 ms of a 27-ms step on the paper case); it is computed when first read, which only
+    a failed solve's message and the tests do."""
+
+    __slots__ = ("iterations", "_residual", "_system", "setup_s", "solve_s", "converged")
 
     def __init__(self):
         self.iterations = 0
-        self.residual = 0.0
+        self._residual = 0.0
+        self._system = None  # (indptr, indices, data, b, P) while the residual is unread
         self.setup_s = 0.0
         self.solve_s = 0.0
         self.converged = True
+
+    @property
+    def residual(self):
+        if self._system is not None:
+            indptr, indices, data, b, x = self._system
+            _, rr = _residual(indptr, indices, data, b, x, np.empty_like(x))
+            self._residual = float(np.sqrt(rr) / np.linalg.norm(b))
+            self._system = None
+        return self._residual
+
+    @residual.setter
+    def residual(self, value):
+        self._residual = float(value)
+        self._system = None
 
 
 # the vectors of conjugate gradients are cut into blocks of this many entries: each
@@ -359,7 +379,7 @@ def _pcg(indptr, indices, data, inv_diag, agg, factor, b, x0, tolerance, max_ite
 
 
 def solve(A, b, x0, tolerance=1e-6, max_iterations=1000, method="cg",
-          positions=None, cell=None):
+          positions=None, cell=None, diagonal_first=False):
     """Solve A P = b by preconditioned conjugate gradients, warm-started from ``x0``.
 
     ``method``: ``two_level`` (Jacobi plus a coarse-grid correction on square cells of
@@ -367,7 +387,9 @@ def solve(A, b, x0, tolerance=1e-6, max_iterations=1000, method="cg",
     ``cg`` (Jacobi alone) or ``amg`` (scipy's cg with pyamg smoothed aggregation as the
     preconditioner). All stop once the residual is ``tolerance`` times |b|. Where the
     coarse matrix is not positive definite, ``two_level`` falls back to Jacobi.
-    Returns (P, SolveStats).
+    ``diagonal_first``: each row's first entry is its only diagonal one, as `assemble`
+    writes them, so Jacobi reads the diagonal there instead of searching every row for
+    it (0.2 ms of a step on the paper case). Returns (P, SolveStats).
     """
     stats = SolveStats()
     if A.shape[0] == 0:
@@ -394,7 +416,10 @@ def solve(A, b, x0, tolerance=1e-6, max_iterations=1000, method="cg",
     elif method in ("cg", "two_level"):
         unsigned = np.uint32 if A.indices.dtype == np.int32 else np.uint64
         indptr, indices = A.indptr.view(unsigned), A.indices.view(unsigned)
-        inv = 1.0 / _diagonal(indptr, indices, A.data)
+        if diagonal_first:
+            inv = 1.0 / A.data[A.indptr[:-1]]
+        else:
+            inv = 1.0 / _diagonal(indptr, indices, A.data)
         agg, factor = np.zeros(0, np.int64), np.zeros((0, 1))
         if method == "two_level":
             if positions is None or cell is None:
@@ -418,9 +443,7 @@ def solve(A, b, x0, tolerance=1e-6, max_iterations=1000, method="cg",
     if method == "amg":
         stats.residual = float(np.linalg.norm(b - A @ x) / bnorm)
     else:
-        _, rr = _residual(indptr, indices, A.data, np.asarray(b, dtype=np.float64), x,
-                          np.empty_like(x))
-        stats.residual = float(np.sqrt(rr) / bnorm)
+        stats._system = (indptr, indices, A.data, np.asarray(b, dtype=np.float64), x)
     stats.setup_s = t1 - t0
     stats.solve_s = t2 - t1
     stats.converged = bool(converged)

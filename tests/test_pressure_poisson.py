@@ -212,3 +212,19 @@ def test_the_two_level_solve_gives_the_same_bits_on_any_number_of_threads():
                                       timeout=300).stdout.split()
     assert int(iterations) > 5  # the solve did iterate
     assert same == "True"
+
+
+def test_the_diagonal_read_from_the_first_entries_gives_the_same_bits():
+    """`assemble` writes each row's diagonal first, so `solve` may read it there
+    (``diagonal_first``): the same Jacobi and the same pressure, to the bit, as searching
+    each row for it."""
+    x, z, pairs = lattice(jitter=0.2)
+    n = x.size
+    rho = np.random.default_rng(3).uniform(990, 1010, n)
+    unknown = np.hypot(x, z) < 0.07
+    source = np.where(unknown, 50.0, 0.0)
+    A, b, _ = assemble(x, z, rho, np.zeros(n), source, unknown, pairs, 0.1, H)
+    assert np.array_equal(A.data[A.indptr[:-1]], A.diagonal())
+    searched, _ = solve(A, b, np.zeros(A.shape[0]), tolerance=1e-10)
+    read, stats = solve(A, b, np.zeros(A.shape[0]), tolerance=1e-10, diagonal_first=True)
+    assert stats.converged and np.array_equal(read, searched)
