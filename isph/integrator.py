@@ -296,7 +296,7 @@ class ProjectionStep:
         sol, stats = pressure_poisson.solve(A, b, P.p[unknown], self.tolerance,
                                             self.max_iterations, self.method,
                                             (xs[unknown], zs[unknown]),
-                                            COARSE_CELL * self.dx)
+                                            COARSE_CELL * self.dx, diagonal_first=True)
         T.add("ppe_solve", time.perf_counter() - t0)
         self.last_solve = stats
 
