@@ -210,7 +210,7 @@ class ProjectionStep:
         T.add("prediction", time.perf_counter() - t0)
         if self.viscous or self.sps:
             rho_eff_t = self._effective_density(rho_t, fluid)
-        if self.viscous:
+        if self.viscous and not self.sps:
             t0 = time.perf_counter()
             nu = np.full(P.n, self.scene.nu)
             ax, az = viscosity.viscous_acceleration(P.x, P.z, P.u, P.w, rho_eff_t, nu, pairs,
@@ -219,10 +219,17 @@ class ProjectionStep:
             ws += dt * az
             T.add("laminar_viscosity", time.perf_counter() - t0)
         if self.sps:
+            # with SPS on, the laminar term is summed in the strain rate's pass over the
+            # pairs (the same bits as `viscosity.viscous_acceleration`), timed with SPS
             t0 = time.perf_counter()
-            nu_t, ax, az = turbulence.sps_acceleration(P.x, P.z, P.u, P.w, rho_eff_t, pairs,
-                                                       self.mass, self.dx, self.smagorinsky,
-                                                       fluid)
+            out = turbulence.sps_acceleration(P.x, P.z, P.u, P.w, rho_eff_t, pairs,
+                                              self.mass, self.dx, self.smagorinsky, fluid,
+                                              self.scene.nu if self.viscous else 0.0,
+                                              self.h)
+            nu_t, ax, az = out[:3]
+            if self.viscous:
+                us += dt * out[3]
+                ws += dt * out[4]
             P.nu_t[:] = nu_t
             us += dt * ax
             ws += dt * az

@@ -53,13 +53,24 @@ def test_declared_terms_run_and_are_timed(tank_scene, calls):
         porous=[{"polygon": zone, "drag_coefficient": 1.25}],
         free_surface={"collision_distance": 0.5}))
     sim = run_steps(scene)
-    assert calls == {"drag_rates": 3, "apply_drag": 3, "sps_acceleration": 3,
-                     "viscous_acceleration": 3, "shift": 3, "collide": 3}
+    # with SPS on, the laminar viscosity is summed in SPS's strain-rate pass and timed
+    # with it: its own kernel is not called
+    assert calls == {"drag_rates": 3, "apply_drag": 3, "sps_acceleration": 3, "shift": 3,
+                     "collide": 3}
     assert sim.stepper.terms == ["gravity", "pressure_projection", "laminar_viscosity",
                                  "sps_turbulence", "porous_drag", "shifting",
                                  "surface_collisions"]
-    for term in ("laminar_viscosity", "sps_turbulence", "porous_drag", "shifting"):
+    for term in ("sps_turbulence", "porous_drag", "shifting"):
         assert sim.stepper.timers[term] > 0.0
     meta = sim.metadata()
     assert meta["physics_terms"].split() == sim.stepper.terms
     assert "porous_drag=" in meta["stage_time_share"]
+
+
+def test_laminar_viscosity_without_sps_runs_its_own_kernel(tank_scene, calls):
+    scene = scene_mod.from_dict(tank_scene(width=0.3, depth=0.2, dx=0.02,
+                                           fluid={"nu": 1.0e-6}, shifting={"enabled": False}))
+    sim = run_steps(scene)
+    assert calls == {"viscous_acceleration": 3}
+    assert sim.stepper.terms == ["gravity", "pressure_projection", "laminar_viscosity"]
+    assert sim.stepper.timers["laminar_viscosity"] > 0.0

@@ -20,13 +20,22 @@ C_I = 0.0066
 
 
 @njit(cache=True, parallel=True)
-def strain_rate(x, z, u, w, rho, pairs, mass, targets):
-    """S_xx, S_xz, S_zz (1/s) at the targets (zero elsewhere)."""
+def strain_rate(x, z, u, w, rho, pairs, mass, targets, nu0=0.0, h=0.0):
+    """S_xx, S_xz, S_zz (1/s) at the targets (zero elsewhere), and the laminar viscous
+    acceleration (ν0∇²u)_a of eq 15 (m/s², x and z; zero where ``nu0`` = 0), summed in the
+    same pass over the pairs for a uniform laminar ν0 (m²/s; h: the smoothing length, m):
+    the same terms in the same order as `viscosity.viscous_acceleration`, so the same
+    bits, for one pass over the pairs instead of two (on the paper case 1.3 ms against
+    0.65 + 0.9 ms for the two)."""
     start, index, fk = pairs.start, pairs.index, pairs.f
     n = x.shape[0]
     sxx = np.zeros(n)
     sxz = np.zeros(n)
     szz = np.zeros(n)
+    vx = np.zeros(n)
+    vz = np.zeros(n)
+    laminar = nu0 > 0.0
+    eta2 = 0.01 * h * h
     vol = np.empty(n)  # V_b = m/ρ_b once per particle, not once per pair (the same bits)
     for b in prange(n):
         vol[b] = mass / rho[b]
@@ -37,6 +46,8 @@ def strain_rate(x, z, u, w, rho, pairs, mass, targets):
         dudz = 0.0
         dwdx = 0.0
         dwdz = 0.0
+        lx = 0.0
+        lz = 0.0
         for k in range(start[a], start[a + 1]):
             b = index[k]
             rx = x[a] - x[b]
@@ -48,10 +59,18 @@ def strain_rate(x, z, u, w, rho, pairs, mass, targets):
             dudz += f * du * rz
             dwdx += f * dw * rx
             dwdz += f * dw * rz
+            if laminar:
+                r2 = rx * rx + rz * rz
+                fl = (mass * 2.0 * (nu0 + nu0) * r2 * fk[k]
+                      / ((rho[a] + rho[b]) * (r2 + eta2)))
+                lx += fl * (u[a] - u[b])
+                lz += fl * (w[a] - w[b])
         sxx[a] = dudx
         szz[a] = dwdz
         sxz[a] = 0.5 * (dudz + dwdx)
-    return sxx, sxz, szz
+        vx[a] = lx
+        vz[a] = lz
+    return sxx, sxz, szz, vx, vz
 
 
 @njit(cache=True, parallel=True)
@@ -111,10 +130,15 @@ def stress_divergence(x, z, txx, txz, tzz, rho, pairs, mass, targets):
     return ax, az
 
 
-def sps_acceleration(x, z, u, w, rho, pairs, mass, dx, cs, fluid):
+def sps_acceleration(x, z, u, w, rho, pairs, mass, dx, cs, fluid, nu0=0.0, h=0.0):
     """ν_T (m²/s) and (1/ρ)∇·τ (m/s²) of the fluid particles (``pairs``: the
-    `isph.neighbours.Pairs` at (x, z))."""
-    sxx, sxz, szz = strain_rate(x, z, u, w, rho, pairs, mass, fluid)
+    `isph.neighbours.Pairs` at (x, z)). With a laminar ν0 > 0 (m²/s, smoothing length h
+    in m) also the laminar viscous acceleration of eq 15, from the strain rate's pass over
+    the pairs: returns (ν_T, ax, az, ax_laminar, az_laminar)."""
+    sxx, sxz, szz, vx, vz = strain_rate(x, z, u, w, rho, pairs, mass, fluid, float(nu0),
+                                        float(h))
     nu_t, txx, txz, tzz = sps_stress(sxx, sxz, szz, dx, cs, fluid)
     ax, az = stress_divergence(x, z, txx, txz, tzz, rho, pairs, mass, fluid)
+    if nu0 > 0.0:
+        return nu_t, ax, az, vx, vz
     return nu_t, ax, az

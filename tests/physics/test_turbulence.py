@@ -29,8 +29,8 @@ def test_simple_shear_gives_smagorinsky_viscosity(lattice):
     gamma = 3.0
     rho = np.full(x.size, RHO0)
     everyone = np.ones(x.size, bool)
-    sxx, sxz, szz = turbulence.strain_rate(x, z, gamma * z, 0 * z, rho, pairs, MASS,
-                                           everyone)
+    sxx, sxz, szz, _, _ = turbulence.strain_rate(x, z, gamma * z, 0 * z, rho, pairs, MASS,
+                                                 everyone)
     s_mag = np.sqrt(2 * (sxx**2 + szz**2 + 2 * sxz**2))
     np.testing.assert_allclose(s_mag[inner], gamma, rtol=0.02)
     nu_t, txx, txz, tzz = turbulence.sps_stress(sxx, sxz, szz, DX, CS, everyone)
@@ -61,3 +61,25 @@ def test_stress_divergence_of_a_curved_profile(lattice):
         assert ax[a] == pytest.approx(2 * (CS * DX) ** 2 * beta**2 * abs(z0), rel=0.05)
         assert az[a] == pytest.approx(-4.0 / 3.0 * turbulence.C_I * DX**2 * beta**2 * z0,
                                       rel=0.05)
+
+
+def test_laminar_term_of_the_strain_pass_is_eq_15(lattice):
+    """The laminar viscous acceleration summed in the strain rate's pass equals
+    `viscosity.viscous_acceleration` to the bit, and for u = ½ β z² it is ν0 ∂²u/∂z² =
+    ν0 β in the interior (within 5 %)."""
+    from isph.physics.viscosity import viscous_acceleration
+
+    x, z, pairs, inner = lattice
+    beta, nu0 = 40.0, 1.0e-6
+    rho = np.full(x.size, RHO0)
+    fluid = np.ones(x.size, bool)
+    u, w = 0.5 * beta * z**2, 0.1 * x * z
+    nu_t, ax, az, lx, lz = turbulence.sps_acceleration(x, z, u, w, rho, pairs, MASS, DX, CS,
+                                                       fluid, nu0, H)
+    vx, vz = viscous_acceleration(x, z, u, w, rho, np.full(x.size, nu0), pairs, MASS, H,
+                                  fluid)
+    assert np.array_equal(lx, vx) and np.array_equal(lz, vz)
+    np.testing.assert_allclose(lx[inner], nu0 * beta, rtol=0.05)
+    # without a laminar ν0 the pass returns the SPS terms alone, unchanged
+    alone = turbulence.sps_acceleration(x, z, u, w, rho, pairs, MASS, DX, CS, fluid)
+    assert len(alone) == 3 and np.array_equal(alone[1], ax) and np.array_equal(alone[0], nu_t)
