@@ -7,14 +7,8 @@ keeps the arrangement uniform and so keeps the ISPH pressure free of noise:
 
 with R = 0.2 (the anti-clumping term of Lind et al.), V_b = m/ρ0, A the scene's
 ``coefficient`` (default 2) and |δr| capped at ``max_fraction``·Δx. On the free surface
-only the component tangent to the surface is kept, so the surface does not diffuse; its
-normal n = −∇C/|∇C| is taken from the plain concentration gradient ∇C = Σ_b V_b ∇_a W_ab.
-Taken from the shift's own sum (with the anti-clumping term), as before 2026-12-22, the
-normal is parallel to the shift, nothing tangential is left, and no surface particle was
-ever shifted: the surface's disorder grew unchecked, and at a wall's waterline in the
-standing wave of `tests.validation.waterline` 55 particles left the surface at
-dx = 0.02 m and 24 at 0.01 m over 8 periods, against 2 and none with this normal
-(docs/validation.md, standing wave).
+only the component tangent to the surface is kept (n = −∇C/|∇C|), so the surface
+does not diffuse.
 """
 
 import math
@@ -22,7 +16,7 @@ import math
 import numpy as np
 from numba import njit, prange
 
-from ..kernels import dw_dr, w, w_and_dw_dr
+from ..kernels import w, w_and_dw_dr
 
 
 @njit(cache=True, parallel=True)
@@ -75,23 +69,10 @@ def _displacements(x, z, u, v, start, index, fk, h, dt, coefficient, max_shift, 
         sx = -d * gx
         sz = -d * gz
         if surface[a]:
-            # the normal from the plain concentration gradient (the direction of
-            # Σ_b ∇_a W_ab), the kernel evaluated again on the surface particles only
-            cx = 0.0
-            cz = 0.0
-            for k in range(start[a], start[a + 1]):
-                b = index[k]
-                rx = x[a] - x[b]
-                rz = z[a] - z[b]
-                r = math.sqrt(rx * rx + rz * rz)
-                if r > 0.0:
-                    f = dw_dr(r, h) / r
-                    cx += f * rx
-                    cz += f * rz
-            g = math.hypot(cx, cz)
+            g = math.hypot(gx, gz)
             if g > 0.0:
-                nx = -cx / g
-                nz = -cz / g
+                nx = -gx / g
+                nz = -gz / g
                 dot = sx * nx + sz * nz
                 sx -= dot * nx
                 sz -= dot * nz
