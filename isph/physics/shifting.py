@@ -7,8 +7,12 @@ keeps the arrangement uniform and so keeps the ISPH pressure free of noise:
 
 with R = 0.2 (the anti-clumping term of Lind et al.), V_b = m/ρ0, A the scene's
 ``coefficient`` (default 2) and |δr| capped at ``max_fraction``·Δx. On the free surface
-only the component tangent to the surface is kept (n = −∇C/|∇C|), so the surface
-does not diffuse.
+only the component tangent to the surface is kept, so that the surface does not diffuse;
+but the normal n = −∇C/|∇C| is taken from this same sum, so it is parallel to the shift
+and nothing is left: surface particles are not shifted (`pytest
+tests/physics/test_shifting.py`). A normal from the plain gradient Σ_b V_b ∇_a W_ab,
+which leaves the tangential part, was tried and not kept (docs/validation.md, standing
+wave).
 """
 
 import math
