@@ -65,7 +65,9 @@ def mutated_scenes(draw):
             parent = parent[k]
         action = draw(st.sampled_from(["replace", "replace", "delete", "unknown"]))
         if action == "replace":
-            parent[path[-1]] = draw(VALUES)
+            # a copy: sampled_from hands out the same list object each time, and one
+            # placed inside itself made a scene that nests forever
+            parent[path[-1]] = copy.deepcopy(draw(VALUES))
         elif action == "delete":
             del parent[path[-1]]
         elif isinstance(parent, dict):
