@@ -36,7 +36,7 @@ def time_functions():
     """Wrap every function of the step's modules with a timer; returns the Counter of
     seconds per ``module.function`` that the wrapped calls fill."""
     from isph import (boundaries, coarse_grid, diagnostics, free_surface, integrator,
-                      neighbours, operators, pressure_poisson)
+                      operators, pressure_poisson)
     from isph.physics import collision, porous, shifting, turbulence, viscosity
 
     seconds = collections.Counter()

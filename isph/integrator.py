@@ -224,8 +224,7 @@ class ProjectionStep:
             t0 = time.perf_counter()
             out = turbulence.sps_acceleration(P.x, P.z, P.u, P.w, rho_eff_t, pairs,
                                               self.mass, self.dx, self.smagorinsky, fluid,
-                                              self.scene.nu if self.viscous else 0.0,
-                                              self.h)
+                                              self.scene.nu, self.h)
             nu_t, ax, az = out[:3]
             if self.viscous:
                 us += dt * out[3]
