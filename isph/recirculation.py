@@ -7,13 +7,18 @@ design that overtops more. A laboratory keeps its level with a return pump; here
 landed water goes into a return pipe and is pumped back through the paddle face, where it
 disturbs the wave least: as a slow inflow, the paddle's mean position moving forward by
 
-    U_r = q_r / h,   q_r = V_pipe / τ   (m/s; m²/s),
+    U_r = q_r / h   (m/s),   q_r(t) = Σ_i V_i / τ  over the batches i with t_i < t < t_i + τ,
 
-on top of its wave motion, h the depth of water at the face (m) and V_pipe the volume in
-the pipe (m², per metre of width), which empties with the time scale τ of one wave
-period: the pump follows the per-wave pulses of overtopping smoothly. (A steady
-overtopping discharge q needs a mean flow q/h along the flume towards the structure
-whichever way the water is given back; this is that flow.)
+on top of its wave motion, h the depth of water at the face (m): each batch V_i (m², per
+metre of width) that landed at t_i is pumped back at the constant rate V_i/τ over the
+time scale τ of one wave period (a moving average of the landings over the last period).
+Overtopping comes in one pulse a wave, so this pump's flow is steady when the waves are,
+and it has no part at the wave's frequency or its harmonics that would beat with the
+generated wave; it holds on average half a period's landings (a mean delay of τ/2).
+(A pipe emptying as e^{−t/τ} with the same τ, the return before 2026-12-22, held twice as
+much, a whole period's, and passed 16 % of each wave's pulse on at the wave frequency.)
+A steady overtopping discharge q needs a mean flow q/h along the flume towards the
+structure whichever way the water is given back; this is that flow.
 
 Each time the forward offset reaches a spacing dx, a column of fluid particles is put in
 the spacing in front of the paddle, where the paddle's front layer stood, up to the level
@@ -24,7 +29,7 @@ position stays within about a spacing of its own. The column's particles are lan
 
 The books: landed volume = returned volume + volume in the pipe, at every step (m², per
 metre of crest); the returned volume is what the paddle's forward motion has displaced,
-q_r integrated exactly over each step.
+q_r integrated exactly over each step, and each batch is back in full τ after it landed.
 """
 
 import math
@@ -44,6 +49,10 @@ class ReturnFlow:
         self.queue = []       # ids of landed particles not yet put back, first landed first
         self.n_landed = 0
         self.n_inserted = 0
+        self.t = 0.0          # the pump's clock (s): the end of the last step pumped
+        # the batches still being pumped back: landing time (s), volume (m²)
+        self.batch_t = []
+        self.batch_volume = []
 
     @property
     def landed_volume(self):
@@ -58,16 +67,40 @@ class ReturnFlow:
     def land(self, ids):
         """Particles (ids) that have landed behind the structure go into the pipe."""
         ids = [int(i) for i in ids]
+        if not ids:
+            return
         self.queue.extend(ids)
         self.n_landed += len(ids)
+        self.batch_t.append(self.t)
+        self.batch_volume.append(len(ids) * self.particle_volume)
 
     def pump(self, dt, depth):
         """The paddle's inflow velocity (m/s) over the next step of dt (s) for a depth of
-        water ``depth`` (m) at its face: the pipe empties by V (1 − e^{−dt/τ}) over the
-        step, and that volume is what the paddle's forward motion displaces."""
-        if self.pipe_volume <= 0.0 or not depth > 0.0:
+        water ``depth`` (m) at its face: each batch in the pipe gives up its volume over
+        the step at the rate V_i/τ, for as much of the step as lies within τ of its
+        landing, and that volume is what the paddle's forward motion displaces. With no
+        water at the face the pump waits: the batches' schedules move on by dt."""
+        if not self.batch_t:
+            self.t += dt
             return 0.0
-        volume = self.pipe_volume * -math.expm1(-dt / self.time_scale)
+        if not depth > 0.0:
+            self.batch_t = [t + dt for t in self.batch_t]
+            self.t += dt
+            return 0.0
+        tau, t0, t1 = self.time_scale, self.t, self.t + dt
+        volume = 0.0
+        keep_t, keep_v = [], []
+        for tb, vb in zip(self.batch_t, self.batch_volume):
+            done0 = min(max((t0 - tb) / tau, 0.0), 1.0)
+            done1 = min(max((t1 - tb) / tau, 0.0), 1.0)
+            volume += vb * (done1 - done0)
+            if done1 < 1.0:
+                keep_t.append(tb)
+                keep_v.append(vb)
+        self.batch_t, self.batch_volume = keep_t, keep_v
+        self.t = t1
+        # the last batch out of the pipe leaves nothing behind, not a round-off
+        volume = min(volume, self.pipe_volume) if keep_t else self.pipe_volume
         self.returned_volume += volume
         return volume / (dt * depth)
 
@@ -83,10 +116,21 @@ class ReturnFlow:
     def state(self):
         return {"return_landed": self.n_landed, "return_inserted": self.n_inserted,
                 "return_volume": self.returned_volume,
-                "return_queue": np.array(self.queue, dtype=np.int64)}
+                "return_queue": np.array(self.queue, dtype=np.int64),
+                "return_t": self.t,
+                "return_batch_t": np.array(self.batch_t, dtype=np.float64),
+                "return_batch_volume": np.array(self.batch_volume, dtype=np.float64)}
 
     def restore(self, st):
         self.n_landed = int(st["return_landed"])
         self.n_inserted = int(st["return_inserted"])
         self.returned_volume = float(st["return_volume"])
         self.queue = [int(i) for i in st["return_queue"]]
+        if "return_t" in st:
+            self.t = float(st["return_t"])
+            self.batch_t = [float(t) for t in st["return_batch_t"]]
+            self.batch_volume = [float(v) for v in st["return_batch_volume"]]
+        else:  # a checkpoint of the exponential pipe: what it held is pumped from now
+            self.t = 0.0
+            held = self.pipe_volume
+            self.batch_t, self.batch_volume = ([0.0], [held]) if held > 0.0 else ([], [])

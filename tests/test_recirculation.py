@@ -1,9 +1,8 @@
-"""The return pipe of `isph.recirculation`: its books balance at every step, it empties
-with its time scale, the paddle's inflow displaces exactly what it pumps, and landed
+"""The return pipe of `isph.recirculation`: its books balance at every step, each batch
+comes back evenly over the time scale, a landing every period comes back as a steady flow, the paddle's inflow displaces exactly what it pumps, and landed
 particles re-enter first landed first."""
 
-import math
-
+import numpy as np
 import pytest
 
 from isph import scene as scene_mod
@@ -13,25 +12,48 @@ from isph.recirculation import ReturnFlow
 VOLUME = 4e-4  # m² per particle (dx = 0.02 m)
 
 
-def test_the_books_balance_and_the_pipe_empties_with_its_time_scale():
-    pipe = ReturnFlow(VOLUME, time_scale=1.4)
-    dt, depth = 0.002, 0.28
+def test_the_books_balance_and_each_batch_returns_evenly_over_the_time_scale():
+    tau, dt, depth = 1.4, 0.002, 0.28
+    pipe = ReturnFlow(VOLUME, time_scale=tau)
     displaced = 0.0
-    for step in range(3000):
-        if step in (10, 11, 400):
-            pipe.land(range(step * 10, step * 10 + 7))
-        u = pipe.pump(dt, depth)
+    landed_at = {10: 7, 11: 7, 400: 7}  # step: particles landed at the end of that step
+    for step in range(1500):
+        u = pipe.pump(dt, depth)  # step `step` runs from step·dt to (step + 1)·dt
         displaced += u * dt * depth
+        t = (step + 1) * dt
+        # every batch goes back at its volume over τ a second, from the end of its step
+        expected = sum(n * VOLUME * min(max((t - (s + 1) * dt) / tau, 0.0), 1.0)
+                       for s, n in landed_at.items() if s < step)
+        assert pipe.returned_volume == pytest.approx(expected, rel=0, abs=1e-15)
         assert pipe.landed_volume == pytest.approx(pipe.returned_volume + pipe.pipe_volume,
                                                    rel=0, abs=1e-15)
         assert pipe.pipe_volume >= 0.0
+        if step in landed_at:
+            pipe.land(range(step * 10, step * 10 + landed_at[step]))
     # what the paddle's inflow displaced is what left the pipe
     assert displaced == pytest.approx(pipe.returned_volume, rel=1e-12)
     assert pipe.n_landed == 21 and pipe.landed_volume == pytest.approx(21 * VOLUME)
-    # each batch empties as e^(-t/τ) from the step it landed in: the last, 2600 steps
-    # (3.71 time scales) before the end, has e^-3.71 of its volume left
-    left = sum(7 * VOLUME * math.exp(-(3000 - s) * dt / 1.4) for s in (10, 11, 400))
-    assert pipe.pipe_volume == pytest.approx(left, rel=1e-9)
+    # the last batch landed at 0.802 s: 1.4 s later, at 2.202 s, it is all back
+    assert 1500 * dt > 0.802 + tau and pipe.pipe_volume == 0.0 and not pipe.batch_t
+
+
+def test_the_same_landing_every_period_comes_back_as_a_steady_flow():
+    """One batch a wave period (overtopping's pulse per wave): after the first period the
+    pump's flow is constant, V/τ, with nothing at the wave's frequency, and it holds half
+    a batch on average (a mean delay of τ/2)."""
+    tau, dt, depth, per_step = 1.4, 0.002, 0.28, 700  # 700 steps = one period
+    pipe = ReturnFlow(VOLUME, time_scale=tau)
+    flows, held = [], []
+    for step in range(6 * per_step):
+        flows.append(pipe.pump(dt, depth) * depth)  # m²/s
+        held.append(pipe.pipe_volume)
+        if step % per_step == 123:
+            pipe.land(range(10))
+    flows, held = np.array(flows[2 * per_step:]), np.array(held[2 * per_step:])
+    batch = 10 * VOLUME
+    np.testing.assert_allclose(flows, batch / tau, rtol=1e-9)
+    assert held.mean() == pytest.approx(batch / 2, rel=2e-3)
+    assert held.max() <= batch * (1 + 1e-12)
 
 
 def test_landed_particles_re_enter_first_landed_first():
@@ -46,6 +68,9 @@ def test_landed_particles_re_enter_first_landed_first():
     again.restore(state)
     assert again.queue == [7] and again.n_landed == 4 and again.n_inserted == 3
     assert again.landed_volume == pipe.landed_volume
+    pipe.pump(0.5, 0.28)
+    again.pump(0.5, 0.28)
+    assert again.returned_volume == pipe.returned_volume > 0.0  # the same schedule
 
 
 def test_the_inflow_moves_the_paddle_forward_and_a_step_back_returns_it():
