@@ -4,7 +4,9 @@ One design at dx = 0.02 m, run twice, `overtopping.return: none` and `recirculat
 the shortened flume of `tests/physics/test_designs.py` (paddle 2.6 m from the wall) or,
 with ``full``, in the design's own flume (paddle at x = −5.12 m, as the presets run it);
 prints, per wave period, the mean surface elevation at each gauge (mm; the waves' set-down
-included) and the return's books.
+included), the return's books and, in the design's own flume, the water missing from it
+(overtopped and not yet pumped back) as a mean level over the 5.12 m from the paddle to
+the structure's wall (mm).
 
     python -m tests.validation.flume_level [design] [duration_s] [short|full]
 
@@ -54,6 +56,15 @@ def main(design="sloping", duration=13.0, flume="short"):
             means = [np.nanmean(eta[(rec.t >= s) & (rec.t < s + period - 1e-9)]) for s in starts]
             print(f"  {g['name']:>8}: mean level per period " +
                   " ".join(f"{1000 * m:+.1f}" for m in means) + " mm")
+        # the water missing from the flume: overtopped and not yet pumped back (in flight
+        # behind the line or in the return pipe), as a mean level over the flume's length
+        length = float(-scene.section("paddle")["x"]) if flume == "full" else None
+        if length:
+            missing = (rec.volume - np.asarray(rec.returned)) / length
+            means = [missing[(rec.t >= s) & (rec.t < s + period - 1e-9)].mean()
+                     for s in starts]
+            print(f"  missing from the flume, over its {length:.2f} m, per period " +
+                  " ".join(f"{1000 * m:.2f}" for m in means) + " mm")
         print(f"  paddle mean offset at the end {sim.paddle.offset:+.4f} m, face x "
               f"{sim.paddle.x:+.4f} m")
 
