@@ -53,6 +53,7 @@ class ReturnFlow:
         # the batches still being pumped back: landing time (s), volume (m²)
         self.batch_t = []
         self.batch_volume = []
+        self.waiting = 0.0    # their sum (m²)
 
     @property
     def landed_volume(self):
@@ -73,13 +74,19 @@ class ReturnFlow:
         self.n_landed += len(ids)
         self.batch_t.append(self.t)
         self.batch_volume.append(len(ids) * self.particle_volume)
+        self.waiting += len(ids) * self.particle_volume
 
     def pump(self, dt, depth):
         """The paddle's inflow velocity (m/s) over the next step of dt (s) for a depth of
         water ``depth`` (m) at its face: each batch in the pipe gives up its volume over
         the step at the rate V_i/τ, for as much of the step as lies within τ of its
         landing, and that volume is what the paddle's forward motion displaces. With no
-        water at the face the pump waits: the batches' schedules move on by dt."""
+        water at the face the pump waits: the batches' schedules move on by dt.
+
+        Every batch waiting landed before the step (t_i ≤ t), so the step returns
+        (Σ_i V_i · dt − Σ_{t_i + τ < t + dt} V_i (t + dt − t_i − τ)) / τ: the sum of what is
+        waiting, kept as batches land and leave, less the part of the step after each
+        finishing batch is back, the batches in landing order (O(1) a step)."""
         if not self.batch_t:
             self.t += dt
             return 0.0
@@ -87,20 +94,23 @@ class ReturnFlow:
             self.batch_t = [t + dt for t in self.batch_t]
             self.t += dt
             return 0.0
-        tau, t0, t1 = self.time_scale, self.t, self.t + dt
-        volume = 0.0
-        keep_t, keep_v = [], []
+        tau, t1 = self.time_scale, self.t + dt
+        over = 0.0
+        n_done = 0
         for tb, vb in zip(self.batch_t, self.batch_volume):
-            done0 = min(max((t0 - tb) / tau, 0.0), 1.0)
-            done1 = min(max((t1 - tb) / tau, 0.0), 1.0)
-            volume += vb * (done1 - done0)
-            if done1 < 1.0:
-                keep_t.append(tb)
-                keep_v.append(vb)
-        self.batch_t, self.batch_volume = keep_t, keep_v
+            if tb + tau >= t1:
+                break
+            over += vb * (t1 - tb - tau)
+            n_done += 1
+        volume = (self.waiting * dt - over) / tau
         self.t = t1
-        # the last batch out of the pipe leaves nothing behind, not a round-off
-        volume = min(volume, self.pipe_volume) if keep_t else self.pipe_volume
+        if n_done:
+            self.waiting -= math.fsum(self.batch_volume[:n_done])
+            del self.batch_t[:n_done]
+            del self.batch_volume[:n_done]
+        if not self.batch_t:  # the last batch out leaves nothing behind, not a round-off
+            volume = self.pipe_volume
+            self.waiting = 0.0
         self.returned_volume += volume
         return volume / (dt * depth)
 
@@ -130,7 +140,9 @@ class ReturnFlow:
             self.t = float(st["return_t"])
             self.batch_t = [float(t) for t in st["return_batch_t"]]
             self.batch_volume = [float(v) for v in st["return_batch_volume"]]
+            self.waiting = math.fsum(self.batch_volume)
         else:  # a checkpoint of the exponential pipe: what it held is pumped from now
             self.t = 0.0
             held = self.pipe_volume
             self.batch_t, self.batch_volume = ([0.0], [held]) if held > 0.0 else ([], [])
+            self.waiting = math.fsum(self.batch_volume)
