@@ -73,6 +73,21 @@ def test_landed_particles_re_enter_first_landed_first():
     assert again.returned_volume == pipe.returned_volume > 0.0  # the same schedule
 
 
+def test_a_checkpoint_of_the_exponential_pipe_is_pumped_back_over_one_time_scale():
+    """A checkpoint written before the pump kept its batches (no schedule in it): what the
+    pipe held is one batch from the restart, back in full τ later."""
+    old = {"return_landed": 10, "return_inserted": 0, "return_volume": 6 * VOLUME,
+           "return_queue": list(range(10))}
+    pipe = ReturnFlow(VOLUME, time_scale=1.0)
+    pipe.restore(old)
+    assert pipe.pipe_volume == pytest.approx(4 * VOLUME)
+    back = sum(pipe.pump(0.01, 0.28) * 0.01 * 0.28 for _ in range(50))  # 0.5 τ
+    assert back == pytest.approx(2 * VOLUME, rel=1e-12)
+    for _ in range(51):
+        pipe.pump(0.01, 0.28)
+    assert pipe.pipe_volume == 0.0 and pipe.returned_volume == pytest.approx(10 * VOLUME)
+
+
 def test_the_inflow_moves_the_paddle_forward_and_a_step_back_returns_it():
     first = Paddle(-1.0, 0.04, 1.0, 0.28)
     pumped = Paddle(-1.0, 0.04, 1.0, 0.28)
