@@ -8,10 +8,10 @@ included), the return's books and, in the design's own flume, the water missing 
 (overtopped and not yet pumped back) as a mean level over the 5.12 m from the paddle to
 the structure's wall (mm).
 
-    python -m tests.validation.flume_level [design] [duration_s] [short|full]
+    python -m tests.validation.flume_level [design] [duration_s] [short|full] [dx]
 
 (design: porous, vertical or sloping, default sloping; duration default 13 s; default
-short.)
+short; dx default 0.02 m, the design's own flume only; the design files' steps.)
 """
 
 import copy
@@ -28,10 +28,10 @@ BOOKS = ("particles_overtopped", "overtopping_volume_m2", "particles_landed",
          "particles_returned", "returned_volume_m2", "return_pipe_volume_m2")
 
 
-def run(design, mode, duration, full=False):
+def run(design, mode, duration, full=False, dx=0.02):
     if full:
         d = scene_mod.load(DESIGN_DIR / f"{design}.yaml").data
-        d["dx"] = 0.02
+        d["dx"] = dx
     else:
         d = copy.deepcopy(shortened(design).data)
     d["overtopping"]["return"] = mode
@@ -43,9 +43,9 @@ def run(design, mode, duration, full=False):
     return scene, sim, rec
 
 
-def main(design="sloping", duration=13.0, flume="short"):
+def main(design="sloping", duration=13.0, flume="short", dx=0.02):
     for mode in ("none", "recirculate"):
-        scene, sim, rec = run(design, mode, duration, full=flume == "full")
+        scene, sim, rec = run(design, mode, duration, full=flume == "full", dx=dx)
         meta = sim.metadata()
         period = float(scene.section("paddle")["period"])
         print(f"{design}, return: {mode}: " + ", ".join(f"{k} {meta[k]}" for k in BOOKS
@@ -72,4 +72,5 @@ def main(design="sloping", duration=13.0, flume="short"):
 if __name__ == "__main__":
     main(sys.argv[1] if len(sys.argv) > 1 else "sloping",
          float(sys.argv[2]) if len(sys.argv) > 2 else 13.0,
-         sys.argv[3] if len(sys.argv) > 3 else "short")
+         sys.argv[3] if len(sys.argv) > 3 else "short",
+         float(sys.argv[4]) if len(sys.argv) > 4 else 0.02)
