@@ -129,7 +129,8 @@ class ReturnFlow:
                 "return_queue": np.array(self.queue, dtype=np.int64),
                 "return_t": self.t,
                 "return_batch_t": np.array(self.batch_t, dtype=np.float64),
-                "return_batch_volume": np.array(self.batch_volume, dtype=np.float64)}
+                "return_batch_volume": np.array(self.batch_volume, dtype=np.float64),
+                "return_waiting": self.waiting}
 
     def restore(self, st):
         self.n_landed = int(st["return_landed"])
@@ -140,7 +141,8 @@ class ReturnFlow:
             self.t = float(st["return_t"])
             self.batch_t = [float(t) for t in st["return_batch_t"]]
             self.batch_volume = [float(v) for v in st["return_batch_volume"]]
-            self.waiting = math.fsum(self.batch_volume)
+            # the running sum as it was, not summed again: a resumed run keeps its bits
+            self.waiting = float(st["return_waiting"])
         else:  # a checkpoint of the exponential pipe: what it held is pumped from now
             self.t = 0.0
             held = self.pipe_volume

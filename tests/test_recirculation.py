@@ -68,9 +68,13 @@ def test_landed_particles_re_enter_first_landed_first():
     again.restore(state)
     assert again.queue == [7] and again.n_landed == 4 and again.n_inserted == 3
     assert again.landed_volume == pipe.landed_volume
-    pipe.pump(0.5, 0.28)
-    again.pump(0.5, 0.28)
-    assert again.returned_volume == pipe.returned_volume > 0.0  # the same schedule
+    for _ in range(3):  # the same schedule, to the bit
+        pipe.land([11, 12, 13])
+        again.land([11, 12, 13])
+        pipe.pump(0.3, 0.28)
+        again.pump(0.3, 0.28)
+    assert again.returned_volume == pipe.returned_volume > 0.0
+    assert again.waiting == pipe.waiting and again.batch_t == pipe.batch_t
 
 
 def test_a_checkpoint_of_the_exponential_pipe_is_pumped_back_over_one_time_scale():
