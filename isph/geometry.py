@@ -32,6 +32,14 @@ def points_in_box(px, pz, box):
     return (px >= x0) & (px < x1) & (pz >= z0) & (pz < z1)
 
 
+def _in_boxes(px, pz, regions):
+    """True where the point lies in one of the ``fluid_regions`` boxes."""
+    inside = np.zeros(np.shape(px), dtype=bool)
+    for reg in regions:
+        inside |= points_in_box(px, pz, reg["box"] if isinstance(reg, dict) else reg)
+    return inside
+
+
 def wall_layers(dx, h):
     """Number of wall-particle layers that give fluid at a wall a full kernel support."""
     return int(math.ceil(2.0 * h / dx + 0.5))
@@ -83,14 +91,278 @@ def build(scene):
     norm = np.hypot(gx_, gz_)
     norm[norm == 0] = 1.0
     nx, nz = (-gx_ / norm)[wall], (-gz_ / norm)[wall]
+    fx, fz = X[fluid], Z[fluid]
+    edges = np.zeros((0, 6))
+    if scene.data.get("walls", {}).get("sloped_faces", "lattice") == "fitted":
+        edges = sloped_faces(scene.solids, scene.domain, 0.05 * dx)
+    if edges.shape[0]:
+        faces = exposed_faces(scene.solids, scene.domain, 0.05 * dx)
+        wx, wz, wfront, nx, nz = _fit_sloped_faces(edges, faces, wx, wz, wfront, nx, nz, dx,
+                                                   n_layers, scene.solids)
+
+        def wet(px, pz):
+            inside = _in_boxes(px, pz, scene.fluid_regions)
+            for poly in scene.solids:
+                inside |= points_in_polygon(px, pz, poly)
+            return inside
+
+        fx, fz = pack_fluid_at_faces(fx, fz, wx, wz, wfront, nx, nz, edges, wet, dx, scene.h)
     backing = np.full(wx.shape[0], -1, dtype=np.int64)
     if np.any(~wfront) and np.any(wfront):
-        backing[~wfront] = _backing(wx, wz, wfront, X[fluid], Z[fluid], dx)
+        backing[~wfront] = _backing(wx, wz, wfront, fx, fz, dx)
     return {
         "wall_x": wx, "wall_z": wz, "wall_front": wfront, "wall_backing": backing,
         "wall_nx": nx, "wall_nz": nz,
-        "fluid_x": X[fluid], "fluid_z": Z[fluid],
+        "fluid_x": fx, "fluid_z": fz,
     }
+
+
+def exposed_faces(solids, domain, resolution=1e-3):
+    """The faces of the solids that fluid can touch: the parts of polygon edges outside
+    every other solid and inside the domain (where an edge runs along another solid, as
+    a bed under a slope, or along the domain's edge, it is no face). Each edge is tested
+    at points ``resolution`` (m) apart, a hair outside it, and a part's ends are snapped
+    to the nearest polygon vertex within that distance. Returns an (n, 6) array of rows
+    (x0, z0, x1, z1, n_x, n_z), n the unit outward normal (m)."""
+    vertices = np.concatenate([np.asarray(p, dtype=float).reshape(-1, 2) for p in solids]) \
+        if solids else np.zeros((0, 2))
+    rows = []
+    for poly in solids:
+        pts = np.asarray(poly, dtype=float).reshape(-1, 2)
+        area2 = np.sum(pts[:, 0] * np.roll(pts[:, 1], -1) - np.roll(pts[:, 0], -1) * pts[:, 1])
+        orient = 1.0 if area2 > 0 else -1.0  # counter-clockwise: the outside is on the right
+        for (x0, z0), (x1, z1) in zip(pts, np.roll(pts, -1, axis=0)):
+            L = math.hypot(x1 - x0, z1 - z0)
+            if L == 0.0:
+                continue
+            n_x, n_z = orient * (z1 - z0) / L, -orient * (x1 - x0) / L
+            m = max(2, int(math.ceil(L / resolution)))
+            s = (np.arange(m) + 0.5) / m
+            eps = 1e-6 * max(L, 1.0)
+            qx, qz = x0 + s * (x1 - x0) + eps * n_x, z0 + s * (z1 - z0) + eps * n_z
+            free = ((qx > domain["xmin"]) & (qx < domain["xmax"]) & (qz > domain["zmin"])
+                    & (qz < domain["zmax"]))
+            for other in solids:
+                free &= ~points_in_polygon(qx, qz, other)
+            change = np.flatnonzero(np.diff(np.concatenate([[0], free.astype(int), [0]])))
+            for a, b in zip(change[::2], change[1::2]):
+                ends = []
+                for t in (a / m, b / m):
+                    px, pz = x0 + t * (x1 - x0), z0 + t * (z1 - z0)
+                    if vertices.size:
+                        dv = np.hypot(vertices[:, 0] - px, vertices[:, 1] - pz)
+                        k = int(np.argmin(dv))
+                        if dv[k] <= 1.5 * L / m:
+                            px, pz = vertices[k]
+                    ends.append((px, pz))
+                rows.append((*ends[0], *ends[1], n_x, n_z))
+    return np.array(rows, dtype=float).reshape(-1, 6)
+
+
+def sloped_faces(solids, domain, resolution=1e-3):
+    """The `exposed_faces` that do not lie along a lattice axis (a slope), same rows."""
+    faces = exposed_faces(solids, domain, resolution)
+    along = np.minimum(np.abs(faces[:, 4]), np.abs(faces[:, 5])) < 1e-9
+    return faces[~along]
+
+
+def _distance_to_faces(px, pz, faces):
+    """Distance (m) of each point from each face segment: an (n_points, n_faces) array."""
+    x0, z0, x1, z1 = (faces[:, k][None, :] for k in range(4))
+    ex, ez = x1 - x0, z1 - z0
+    s = np.clip(((px[:, None] - x0) * ex + (pz[:, None] - z0) * ez) / (ex * ex + ez * ez),
+                0.0, 1.0)
+    return np.hypot(px[:, None] - x0 - s * ex, pz[:, None] - z0 - s * ez)
+
+
+def _fit_sloped_faces(sloped, faces, wx, wz, wfront, nx, nz, dx, n_layers, solids):
+    """Walls that follow each sloped face in place of the lattice's staircase.
+
+    The lattice nodes inside a solid form steps along a slope, whose front particles lie
+    0.14–1.25 dx behind the true face, and the fluid beside them starts at varying
+    distances from the guard's planes (the wall guard in the designs' flume,
+    docs/validation.md). Here, behind each sloped face (length L), ``n_layers`` rows of
+    particles lie parallel to it at (k + ½) dx behind it, round(L/dx) to a row, evenly
+    spaced, with the face's normal; they replace the lattice wall nodes nearer to that
+    face than to any other face. A fitted particle nearer another face than its own, or
+    outside the solids, or within 0.6 dx of a lattice wall node that stays, is left out
+    (at corners). Fluid nodes within dx/2 of a sloped face are removed, so that the fluid
+    starts at least dx/2 from the face, as it does at a face along the lattice, with the
+    same number of particles per area beside it on average. Returns the new (wx, wz,
+    wfront, nx, nz, fx, fz)."""
+    d_all = _distance_to_faces(wx, wz, faces)
+    nearest = np.argmin(d_all, axis=1)
+    is_sloped = np.minimum(np.abs(faces[:, 4]), np.abs(faces[:, 5])) >= 1e-9
+    keep = ~is_sloped[nearest]
+    # a tie between a slope and a face along the lattice (behind a corner): the lattice
+    dmin = d_all.min(axis=1)
+    tie = np.any((d_all <= dmin[:, None] + 1e-9 * dx) & ~is_sloped[None, :], axis=1)
+    keep |= tie
+    px, pz, pfront, pnx, pnz, owner = [], [], [], [], [], []
+    for e, (x0, z0, x1, z1, n_x, n_z) in enumerate(sloped):
+        L = math.hypot(x1 - x0, z1 - z0)
+        m = max(1, int(round(L / dx)))
+        s = (np.arange(m) + 0.5) / m
+        for k in range(n_layers):
+            off = (k + 0.5) * dx
+            px.append(x0 + s * (x1 - x0) - off * n_x)
+            pz.append(z0 + s * (z1 - z0) - off * n_z)
+            pfront.append(np.full(m, k == 0))
+            pnx.append(np.full(m, n_x))
+            pnz.append(np.full(m, n_z))
+            owner.append(np.full(m, e))
+    px, pz = np.concatenate(px), np.concatenate(pz)
+    pfront, pnx, pnz = np.concatenate(pfront), np.concatenate(pnx), np.concatenate(pnz)
+    owner = np.concatenate(owner)
+    # each fitted particle's own face, among all faces
+    own = np.array([np.flatnonzero(np.all(np.isclose(faces, row), axis=1))[0]
+                    for row in sloped])[owner]
+    d_fit = _distance_to_faces(px, pz, faces)
+    ok = d_fit[np.arange(px.size), own] <= d_fit.min(axis=1) + 1e-9 * dx
+    inside = np.zeros(px.size, dtype=bool)
+    for poly in solids:
+        inside |= points_in_polygon(px, pz, poly)
+    ok &= inside
+    if np.any(keep):
+        gap, _ = cKDTree(np.column_stack([wx[keep], wz[keep]])).query(
+            np.column_stack([px, pz]))
+        ok &= gap >= 0.6 * dx
+    return (np.concatenate([wx[keep], px[ok]]), np.concatenate([wz[keep], pz[ok]]),
+            np.concatenate([wfront[keep], pfront[ok]]), np.concatenate([nx[keep], pnx[ok]]),
+            np.concatenate([nz[keep], pnz[ok]]))
+
+
+PACKING_BAND = 4.0
+"""Fluid within this many spacings of a sloped face is packed (`pack_fluid_at_faces`)."""
+
+
+def pack_fluid_at_faces(fx, fz, wx, wz, wfront, wnx, wnz, sloped, wet, dx, h,
+                        iterations=400, step=0.1):
+    """The fluid beside sloped faces packed to the lattice's summation density, in place of
+    the lattice's rows cut at an angle by the face, which leave the fluid beside the
+    fitted walls 20 % too light and start the pressure solve with a jolt. Returns new
+    (fx, fz).
+
+    The fluid nodes ``fx, fz`` within `PACKING_BAND` spacings of a sloped face (rows of
+    ``sloped``, as `exposed_faces`) whose kernel support lies in water or within reach of
+    the face (``wet(x, z)`` True, at points h and 2h around them) move; of the others,
+    those closer than dx/2 to a sloped face are removed. Each iteration moves the movable
+    ones down the gradient of the number density C = Σ_b W_ab, δr_a = −``step`` h² ∇C_a /
+    C_lattice, by at most dx/10, and keeps them a spacing in front of the plane of every
+    front wall particle they face (``wfront``, normals ``wnx, wnz``): dx/2 clear of the
+    wall guard, as the lattice leaves fluid beside a face along it. After a first packing
+    (half the iterations) the movable particles' excess, Σ (C/C_lattice − 1) rounded, is
+    taken away, nearest the face first, and the rest packed again, up to three times.
+    Walls (``wx, wz``) do not move."""
+    from .kernels import SUPPORT
+    fx, fz = fx.copy(), fz.copy()
+    d_face = _distance_to_faces(fx, fz, sloped).min(axis=1)
+    reach = SUPPORT * h
+    band = d_face < PACKING_BAND * dx
+    angles = np.linspace(0.0, 2.0 * np.pi, 16, endpoint=False)
+    for c, s in zip(np.cos(angles), np.sin(angles)):
+        for r in (0.5 * reach, reach):
+            sx, sz = fx + r * c, fz + r * s
+            band &= wet(sx, sz) | (_distance_to_faces(sx, sz, sloped).min(axis=1) < reach)
+    keep = band | (d_face >= 0.5 * dx)
+    if not np.any(band):
+        return fx[keep], fz[keep]
+    # the particles that can reach the movable ones while they pack
+    local_f = np.flatnonzero(keep & (d_face < (PACKING_BAND + 2.0) * dx + 2.0 * reach))
+    d_wall = _distance_to_faces(wx, wz, sloped).min(axis=1)
+    local_w = np.flatnonzero(d_wall < (PACKING_BAND + 2.0) * dx + 2.0 * reach)
+    nw = local_w.size
+    lx = np.concatenate([wx[local_w], fx[local_f]])
+    lz = np.concatenate([wz[local_w], fz[local_f]])
+    moving = np.zeros(lx.size, dtype=bool)
+    moving[nw:] = band[local_f]
+    alive = np.ones(lx.size, dtype=bool)
+    c_lattice = _lattice_number_density(dx, h)
+    front = (wx[wfront], wz[wfront], wnx[wfront], wnz[wfront])
+    front_tree = cKDTree(np.column_stack(front[:2]))
+    s_face = _distance_to_faces(lx, lz, sloped).min(axis=1)
+    for attempt in range(4):
+        for _ in range(iterations if attempt else iterations // 2):
+            _pack_step(lx, lz, moving & alive, alive, h, step, c_lattice, dx, front,
+                       front_tree)
+        if attempt == 3:
+            break
+        C = _number_density(lx, lz, alive, h)
+        excess = int(round(float(np.sum(C[moving & alive] / c_lattice - 1.0))))
+        if excess <= 0:
+            break
+        order = np.flatnonzero(moving & alive)
+        order = order[np.argsort(s_face[order], kind="stable")]
+        alive[order[:excess]] = False
+    fx[local_f], fz[local_f] = lx[nw:], lz[nw:]
+    keep[local_f[~alive[nw:]]] = False
+    return fx[keep], fz[keep]
+
+
+def _pairs(lx, lz, alive, reach):
+    """Pairs (i, j), i < j, of the particles flagged ``alive`` closer than ``reach`` (m)."""
+    idx = np.flatnonzero(alive)
+    i, j = cKDTree(np.column_stack([lx[idx], lz[idx]])).query_pairs(
+        reach, output_type="ndarray").T
+    return idx[i], idx[j]
+
+
+def _number_density(lx, lz, alive, h):
+    """C_a = Σ_b W_ab, self included (1/m²), over the particles flagged ``alive``."""
+    from .kernels import SUPPORT
+    i, j = _pairs(lx, lz, alive, SUPPORT * h)
+    q = np.hypot(lx[i] - lx[j], lz[i] - lz[j]) / h
+    sig = 10.0 / (7.0 * np.pi * h * h)
+    wk = sig * 0.25 * (np.maximum(0.0, 2.0 - q) ** 3 - 4.0 * np.maximum(0.0, 1.0 - q) ** 3)
+    return np.where(alive, sig, 0.0) + np.bincount(i, wk, lx.size) + np.bincount(j, wk, lx.size)
+
+
+def _pack_step(lx, lz, moving, alive, h, step, c_lattice, dx, front, front_tree):
+    """One packing iteration of `pack_fluid_at_faces`, in place."""
+    from .kernels import SUPPORT
+    i, j = _pairs(lx, lz, alive, SUPPORT * h)
+    rx, rz = lx[i] - lx[j], lz[i] - lz[j]
+    r = np.sqrt(rx * rx + rz * rz)
+    q = r / h
+    sig = 10.0 / (7.0 * np.pi * h * h)
+    dw = sig / h * 0.75 * (4.0 * np.maximum(0.0, 1.0 - q) ** 2 - np.maximum(0.0, 2.0 - q) ** 2)
+    dw_r = np.where(r > 0.0, dw / np.where(r > 0.0, r, 1.0), 0.0)
+    gx, gz = dw_r * rx, dw_r * rz
+    grad_x = np.bincount(i, gx, lx.size) - np.bincount(j, gx, lx.size)
+    grad_z = np.bincount(i, gz, lx.size) - np.bincount(j, gz, lx.size)
+    mx, mz = -step * h * h * grad_x / c_lattice, -step * h * h * grad_z / c_lattice
+    big = np.hypot(mx, mz) / (0.1 * dx)
+    scale = np.where(big > 1.0, 1.0 / np.maximum(big, 1e-300), 1.0)
+    mov = np.flatnonzero(moving)
+    lx[mov] += (mx * scale)[mov]
+    lz[mov] += (mz * scale)[mov]
+    # as the wall guard sees it: no closer than a spacing to the plane of a front wall
+    # particle it faces (within a spacing sideways), pushed back along its normal
+    front_x, front_z, front_nx, front_nz = front
+    _, near = front_tree.query(np.column_stack([lx[mov], lz[mov]]), k=8,
+                               distance_upper_bound=2.0 * dx)
+    for k in range(near.shape[1]):
+        b = near[:, k]
+        has = b < front_x.size
+        b = np.where(has, b, 0)
+        rx, rz = lx[mov] - front_x[b], lz[mov] - front_z[b]
+        dn = rx * front_nx[b] + rz * front_nz[b]
+        tx, tz = rx - dn * front_nx[b], rz - dn * front_nz[b]
+        close = has & (dn < dx) & (dn > -dx) & (tx * tx + tz * tz <= dx * dx)
+        lx[mov] += np.where(close, (dx - dn) * front_nx[b], 0.0)
+        lz[mov] += np.where(close, (dx - dn) * front_nz[b], 0.0)
+
+
+def _lattice_number_density(dx, h):
+    """Σ_b W(r_ab, h) over a full square lattice of spacing dx, self included (1/m²)."""
+    from .kernels import SUPPORT
+    n = int(math.ceil(SUPPORT * h / dx)) + 1
+    k = np.arange(-n, n + 1) * dx
+    X, Z = np.meshgrid(k, k)
+    q = np.hypot(X, Z) / h
+    sig = 10.0 / (7.0 * np.pi * h * h)
+    return float(np.sum(sig * 0.25 * (np.maximum(0.0, 2.0 - q) ** 3
+                                      - 4.0 * np.maximum(0.0, 1.0 - q) ** 3)))
 
 
 class ThinSolidError(ValueError):

@@ -42,3 +42,87 @@ def test_full_support_at_walls_gives_reference_density(tank_scene):
     near_wall = (P.kind == FLUID) & (P.z < 0.1)
     np.testing.assert_allclose(rho[near_wall], 1000.0, rtol=1e-9)
     assert abs(lattice_mass(1000.0, 0.02, sc.h) - 1000 * 0.02**2) < 3e-4 * 1000 * 0.02**2
+
+
+def _slope_tank(dx, offset=0.0, slope=1.5):
+    from tests.physics.tanks import still_tank
+    return still_tank(dx, 3.0, 0.3, offset, duration=1.0, slope=slope, sloped_faces="fitted")
+
+
+def test_a_sloped_face_gets_wall_layers_parallel_to_it():
+    """Behind a 1:1.5 beach the walls are rows along its face at ½, 1½ and 2½ dx behind
+    it with the face's outward normal, not the lattice's staircase; no two wall particles
+    closer than 0.6 dx."""
+    from scipy.spatial import cKDTree
+
+    for offset in (0.0, 0.3):
+        sc = _slope_tank(0.02, offset)
+        faces = geometry.sloped_faces(sc.solids, sc.domain)
+        assert faces.shape[0] == 1
+        x0, z0, x1, z1, n_x, n_z = faces[0]
+        np.testing.assert_allclose([n_x, n_z], np.array([-0.4, 0.6]) / np.hypot(0.4, 0.6))
+        g = geometry.build(sc)
+        on = (np.abs(g["wall_nx"] - n_x) < 1e-12) & (np.abs(g["wall_nz"] - n_z) < 1e-12)
+        depth = -((g["wall_x"][on] - x0) * n_x + (g["wall_z"][on] - z0) * n_z) / sc.dx
+        rows = np.round(depth - 0.5)
+        np.testing.assert_allclose(depth, rows + 0.5, atol=1e-9)
+        assert sorted(set(rows)) == [0.0, 1.0, 2.0]
+        assert np.array_equal(g["wall_front"][on], rows == 0)
+        # each row spans the face, about one particle a spacing
+        length = np.hypot(x1 - x0, z1 - z0)
+        assert abs(np.sum(rows == 0) - length / sc.dx) <= 1.0
+        # no wall node of the lattice left in front of the rows' last one
+        behind = -((g["wall_x"] - x0) * n_x + (g["wall_z"] - z0) * n_z)
+        staircase = ~on & (behind > 0.0) & (behind < 2.5 * sc.dx)
+        t = ((g["wall_x"] - x0) * (x1 - x0) + (g["wall_z"] - z0) * (z1 - z0)) / length**2
+        assert not np.any(staircase & (t > 0.1) & (t < 0.9))
+        pts = np.column_stack([g["wall_x"], g["wall_z"]])
+        d, _ = cKDTree(pts).query(pts, k=2)
+        assert d[:, 1].min() >= 0.6 * sc.dx
+
+
+def test_fluid_beside_a_slope_starts_at_the_reference_density_a_spacing_off_the_walls():
+    """The fluid packed beside the beach has the summation density of the interior within
+    2 % (below 3 dx under the surface), and starts, as beside a face along the lattice, a
+    spacing or more from the plane of every front wall particle it faces (half a spacing
+    clear of the wall guard)."""
+    from scipy.spatial import cKDTree
+
+    sc = _slope_tank(0.02, 0.3)
+    P = from_scene(sc)
+    rho = operators.density(kernel_pairs(P.x, P.z, np.ones(P.n, bool), 2 * sc.h, sc.h),
+                            P.mass, sc.h)
+    x0, z0, x1, z1, n_x, n_z = geometry.sloped_faces(sc.solids, sc.domain)[0]
+    fluid = P.kind == FLUID
+    s = (P.x - x0) * n_x + (P.z - z0) * n_z
+    beside = fluid & (s < 3 * sc.dx) & (P.z < 0.3 - 3 * sc.dx) & (P.z > 3 * sc.dx)
+    assert beside.sum() > 20
+    assert np.abs(rho[beside] / 1000.0 - 1.0).max() < 0.02
+    front = (P.kind == WALL) & P.ppe_wall
+    tree = cKDTree(np.column_stack([P.x[front], P.z[front]]))
+    length2 = (x1 - x0) ** 2 + (z1 - z0) ** 2
+    t = ((P.x - x0) * (x1 - x0) + (P.z - z0) * (z1 - z0)) / length2
+    near_slope = fluid & (s < 4 * sc.dx) & (t > 0.0) & (t < 1.0)
+    fx, fz = P.x[near_slope], P.z[near_slope]
+    fi = np.flatnonzero(front)
+    for a, near in enumerate(tree.query_ball_point(np.column_stack([fx, fz]), 2 * sc.dx)):
+        for k in near:
+            b = fi[k]
+            rx, rz = fx[a] - P.x[b], fz[a] - P.z[b]
+            d = rx * P.nx[b] + rz * P.nz[b]
+            side = (rx - d * P.nx[b]) ** 2 + (rz - d * P.nz[b]) ** 2
+            if -sc.dx < d and side <= sc.dx**2:
+                assert d >= sc.dx * (1 - 1e-9), (fx[a], fz[a], d / sc.dx)
+
+
+def test_walls_along_the_lattice_are_built_as_before_beside_a_slope():
+    """The beach changes only the walls behind its face: the left wall and the bed away
+    from it are the lattice's nodes, as in the tank without it."""
+    g = geometry.build(_slope_tank(0.02))
+    from tests.physics.tanks import still_tank
+    plain = geometry.build(still_tank(0.02, 3.0, 0.3, 0.0, duration=1.0))
+    left = g["wall_x"] < 0.1
+    left_plain = plain["wall_x"] < 0.1
+    np.testing.assert_array_equal(np.sort(g["wall_x"][left] * 1e6 + g["wall_z"][left]),
+                                  np.sort(plain["wall_x"][left_plain] * 1e6
+                                          + plain["wall_z"][left_plain]))

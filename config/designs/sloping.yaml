@@ -17,6 +17,10 @@ solids:
 # solid, a 1:1.5 slope from x = -0.50 m to a 0.05 m berm at crest level
 breakwater: {type: sloping_wall, crest_level: 0.02, caisson_width: 0.18, wall_x: 0.0,
              armour_slope: 1.5, berm_width: 0.05}
+# the slope's walls: rows along its face, half a spacing and more behind it, in place of
+# the lattice's staircase, whose steps bring the fluid within hundredths of a spacing of
+# the wall guard (docs/validation.md, the wall guard in the designs' flume)
+walls: {sloped_faces: fitted}
 # the paper's wave: regular, T = 1.4 s, H = 0.105 m (Ursell number 21: second-order
 # paddle motion, the default above 5), absorbing piston paddle
 paddle: {x: -5.12, height: 0.105, period: 1.4, depth: 0.28, ramp_periods: 2, absorbing: true,

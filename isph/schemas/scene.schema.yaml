@@ -68,6 +68,14 @@ properties:
         # set on what a breakwater section built (isph.geometry.breakwater_parts), which
         # is rebuilt from the section each time the scene is loaded
         source: {const: breakwater}
+  # how the walls behind a face off the lattice's axes (a slope) are built: the lattice's
+  # nodes inside the solid (a staircase), or rows along the face (isph.geometry)
+  walls:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      sloped_faces: {enum: [lattice, fitted], default: lattice}
   porous:
     type: array
     default: []

@@ -14,10 +14,18 @@ from isph.simulation import Simulation
 WIDTH, WALL_HEIGHT, MARGIN = 0.8, 0.8, 0.1  # m
 
 
-def still_tank(dx, thickness, depth, offset=0.0, duration=10.0, u_shape=False):
+SLOPE_RISE = 0.4  # m: a beach in the tank rises this high, above the water
+
+
+def still_tank(dx, thickness, depth, offset=0.0, duration=10.0, u_shape=False, slope=None,
+               sloped_faces="lattice"):
     """The scene of a tank ``WIDTH`` wide filled to ``depth`` (m) with walls and bed
     ``thickness`` spacings thick, its inner faces ``offset`` spacings off the lattice's
-    cell edges; ``u_shape``: one U polygon instead of three abutting rectangles."""
+    cell edges; ``u_shape``: one U polygon instead of three abutting rectangles;
+    ``slope``: a beach of 1:``slope`` against the right-hand wall, from the bed to
+    `SLOPE_RISE` above it, or lower where its toe would come closer than WIDTH/4 to the
+    left wall (a solid triangle, its face off the lattice's axes), its walls built as
+    ``sloped_faces`` says (the scene's ``walls.sloped_faces``)."""
     t = thickness * dx
     x0 = z0 = offset * dx
     x1, top = x0 + WIDTH, z0 + WALL_HEIGHT
@@ -29,6 +37,9 @@ def still_tank(dx, thickness, depth, offset=0.0, duration=10.0, u_shape=False):
                                [x0 - t, z0]]},
                   {"polygon": [[x0 - t, z0], [x0, z0], [x0, top], [x0 - t, top]]},
                   {"polygon": [[x1, z0], [x1 + t, z0], [x1 + t, top], [x1, top]]}]
+    if slope is not None:
+        rise = min(SLOPE_RISE, 0.75 * WIDTH / slope)  # the toe at least WIDTH/4 from x0
+        solids.append({"polygon": [[x1 - slope * rise, z0], [x1, z0], [x1, z0 + rise]]})
     return scene_mod.from_dict({
         "name": "still_tank", "dx": dx, "duration": duration,
         "output_interval": duration / 20,
@@ -36,6 +47,7 @@ def still_tank(dx, thickness, depth, offset=0.0, duration=10.0, u_shape=False):
                    "zmin": z0 - t - MARGIN, "zmax": top + MARGIN},
         "fluid_regions": [{"box": [x0, z0, x1, z0 + depth]}],
         "solids": solids,
+        "walls": {"sloped_faces": sloped_faces},
     })
 
 
