@@ -7,8 +7,10 @@ pressure from hydrostatic at depths of 3 dx and more at the end, the fluid lost 
 wall guard's corrections. `tests/physics/test_still_water_walls.py` runs its cheap corner.
 
     python -m tests.validation.still_water_matrix [dx ...]
+    python -m tests.validation.still_water_matrix beaches [dx ...]
 
-(default spacings 0.04 and 0.02 m.)
+(default spacings 0.04 and 0.02 m; with ``beaches``, 0.02 m: tanks with a beach of 1:1,
+1:1.5, 1:2 and 1:3, each with its walls from the lattice and fitted to its face, 4 s.)
 """
 
 import sys
@@ -40,5 +42,30 @@ def main(spacings=(0.04, 0.02)):
     print(f"fastest of all the tanks: {worst:.2e} √(gd)")
 
 
+SLOPES = (1.0, 1.5, 2.0, 3.0)  # beaches of 1:s against the right-hand wall
+BEACH_DURATION = 4.0           # s
+
+
+def beaches(spacings=(0.02,), duration=BEACH_DURATION):
+    """Tanks with a beach (walls and bed 3 dx thick), each slope, offset and depth, its walls
+    built from the lattice (a staircase) and fitted to the face (`walls.sloped_faces`),
+    each run for ``duration`` s."""
+    for dx in spacings:
+        for slope in SLOPES:
+            for offset in OFFSET:
+                for depth in DEPTH:
+                    for kind in ("lattice", "fitted"):
+                        r = run_still(still_tank(dx, 3.0, depth, offset, duration,
+                                                 slope=slope, sloped_faces=kind), depth)
+                        print(f"dx {dx} beach 1:{slope:g} {kind} offset {offset} dx d {depth}: "
+                              f"fastest {r['speed']:.2e} √(gd), pressure {r['pressure']:.3f} "
+                              f"from hydrostatic, lost {r['lost']}, guard {r['guard']}",
+                              flush=True)
+
+
 if __name__ == "__main__":
-    main(tuple(float(a) for a in sys.argv[1:]) or (0.04, 0.02))
+    args = [a for a in sys.argv[1:] if a != "beaches"]
+    if "beaches" in sys.argv[1:]:
+        beaches(tuple(float(a) for a in args) or (0.02,))
+    else:
+        main(tuple(float(a) for a in args) or (0.04, 0.02))
