@@ -41,3 +41,20 @@ def test_three_rectangles_and_one_u_polygon_give_the_same_tank():
     b = from_scene(still_tank(0.02, 2.5, 0.3, 0.3, duration=1.0, u_shape=True))
     for name in ("x", "z", "kind", "ppe_wall", "backing", "nx", "nz"):
         np.testing.assert_array_equal(getattr(a, name), getattr(b, name), err_msg=name)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("sloped_faces", ["lattice", "fitted"])
+def test_still_water_beside_the_sloping_designs_beach(sloped_faces):
+    """The sloping design's face (1:1.5, its toe on the lattice), its walls drawn from the
+    lattice (a staircase) and fitted to the face (`walls.sloped_faces`), 10 s at
+    dx = 0.02 m: still water stays still, with no help from the guard. Beside other slopes
+    and waterlines fitted walls are not all still (`still_water_matrix beaches`), which is
+    why they are not the default."""
+    depth = 0.30
+    result = run_still(still_tank(0.02, 3.0, depth, 0.0, duration=10.0, slope=1.5,
+                                  sloped_faces=sloped_faces), depth)
+    print(f"1:1.5 beach, {sloped_faces}: {result}")
+    assert result["speed"] < 0.02, result
+    assert result["pressure"] < 0.02, result
+    assert result["lost"] == 0 and result["guard"] == 0, result
