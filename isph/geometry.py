@@ -1,8 +1,11 @@
 """Scene geometry to particle lattices: fluid fill, wall layers and zones (numpy only).
 
-All particles sit on one global lattice of spacing dx with nodes at ((i + ½)dx, (j + ½)dx),
+Particles sit on one global lattice of spacing dx with nodes at ((i + ½)dx, (j + ½)dx),
 so a solid face on a multiple of dx lies half a spacing from the first particle layer on
-either side, and fluid and wall lattices interlock without gaps or overlaps.
+either side, and fluid and wall lattices interlock without gaps or overlaps. Where a scene
+asks for walls fitted to its sloped faces (`walls.sloped_faces: fitted`), the walls behind
+such a face are rows parallel to it and the fluid beside it is packed off the lattice
+(`_fit_sloped_faces`, `pack_fluid_at_faces`).
 """
 
 import math
@@ -69,7 +72,8 @@ def build(scene):
     domain's edge continues beyond it (no face there), and a solid thinner than the layers
     behind a face that the fluid wets is thickened on its other, dry side
     (`thin_solid_layers`); one with fluid on both sides of it cannot be, and is refused
-    (`ThinSolidError`).
+    (`ThinSolidError`). Behind a sloped face the scene asks to fit (`walls.sloped_faces:
+    fitted`) the lattice's nodes are replaced by rows along the face (`_fit_sloped_faces`).
     """
     dx = scene.dx
     n_layers = wall_layers(dx, scene.h)
@@ -98,7 +102,7 @@ def build(scene):
     if edges.shape[0]:
         faces = exposed_faces(scene.solids, scene.domain, 0.05 * dx)
         wx, wz, wfront, nx, nz = _fit_sloped_faces(edges, faces, wx, wz, wfront, nx, nz, dx,
-                                                   n_layers, scene.solids)
+                                                   n_layers, scene.solids, scene.domain)
 
         def wet(px, pz):
             inside = _in_boxes(px, pz, scene.fluid_regions)
@@ -175,7 +179,8 @@ def _distance_to_faces(px, pz, faces):
     return np.hypot(px[:, None] - x0 - s * ex, pz[:, None] - z0 - s * ez)
 
 
-def _fit_sloped_faces(sloped, faces, wx, wz, wfront, nx, nz, dx, n_layers, solids):
+def _fit_sloped_faces(sloped, faces, wx, wz, wfront, nx, nz, dx, n_layers, solids,
+                      domain):
     """Walls that follow each sloped face in place of the lattice's staircase.
 
     The lattice nodes inside a solid form steps along a slope, whose front particles lie
@@ -183,13 +188,13 @@ def _fit_sloped_faces(sloped, faces, wx, wz, wfront, nx, nz, dx, n_layers, solid
     distances from the guard's planes (the wall guard in the designs' flume,
     docs/validation.md). Here, behind each sloped face (length L), ``n_layers`` rows of
     particles lie parallel to it at (k + ½) dx behind it, round(L/dx) to a row, evenly
-    spaced, with the face's normal; they replace the lattice wall nodes nearer to that
-    face than to any other face. A fitted particle nearer another face than its own, or
+    spaced, with the face's normal; they replace the lattice wall nodes inside the solids
+    nearer to that face than to any other face (those outside them, added to thicken a
+    thin solid or to continue one beyond the domain's edge, and those beyond the domain's
+    edge, stay). A fitted particle nearer another face than its own, or
     outside the solids, or within 0.6 dx of a lattice wall node that stays, is left out
-    (at corners). Fluid nodes within dx/2 of a sloped face are removed, so that the fluid
-    starts at least dx/2 from the face, as it does at a face along the lattice, with the
-    same number of particles per area beside it on average. Returns the new (wx, wz,
-    wfront, nx, nz, fx, fz)."""
+    (at corners). The fluid beside the face is left to `pack_fluid_at_faces`. Returns the
+    new (wx, wz, wfront, nx, nz)."""
     d_all = _distance_to_faces(wx, wz, faces)
     nearest = np.argmin(d_all, axis=1)
     is_sloped = np.minimum(np.abs(faces[:, 4]), np.abs(faces[:, 5])) >= 1e-9
@@ -198,6 +203,16 @@ def _fit_sloped_faces(sloped, faces, wx, wz, wfront, nx, nz, dx, n_layers, solid
     dmin = d_all.min(axis=1)
     tie = np.any((d_all <= dmin[:, None] + 1e-9 * dx) & ~is_sloped[None, :], axis=1)
     keep |= tie
+    # nodes outside every solid (a thin solid thickened on its dry side, a solid continued
+    # beyond the domain's edge) or outside the domain (where the sloped faces end) have no
+    # fitted rows to replace them: they stay; a node on a face (a slope through the
+    # lattice's nodes) is the solid's, not outside it
+    in_solid = dmin < 0.1 * dx
+    for poly in solids:
+        in_solid |= points_in_polygon(wx, wz, poly)
+    beyond = ((wx < domain["xmin"]) | (wx > domain["xmax"]) | (wz < domain["zmin"])
+              | (wz > domain["zmax"]))
+    keep |= ~in_solid | beyond
     px, pz, pfront, pnx, pnz, owner = [], [], [], [], [], []
     for e, (x0, z0, x1, z1, n_x, n_z) in enumerate(sloped):
         L = math.hypot(x1 - x0, z1 - z0)

@@ -1,4 +1,5 @@
 import numpy as np
+import pytest
 
 from isph import geometry, scene
 from isph.particles import FLUID, WALL, from_scene, lattice_mass
@@ -116,8 +117,8 @@ def test_fluid_beside_a_slope_starts_at_the_reference_density_a_spacing_off_the_
 
 
 def test_walls_along_the_lattice_are_built_as_before_beside_a_slope():
-    """The beach changes only the walls behind its face: the left wall and the bed away
-    from it are the lattice's nodes, as in the tank without it."""
+    """The beach changes only the walls behind its face: the left wall, far from it, is
+    the lattice's nodes, as in the tank without it."""
     g = geometry.build(_slope_tank(0.02))
     from tests.physics.tanks import still_tank
     plain = geometry.build(still_tank(0.02, 3.0, 0.3, 0.0, duration=1.0))
@@ -126,3 +127,38 @@ def test_walls_along_the_lattice_are_built_as_before_beside_a_slope():
     np.testing.assert_array_equal(np.sort(g["wall_x"][left] * 1e6 + g["wall_z"][left]),
                                   np.sort(plain["wall_x"][left_plain] * 1e6
                                           + plain["wall_z"][left_plain]))
+
+
+def _beach_to_the_edge(sloped_faces, beyond):
+    """A 1:1.5 beach against the domain's right-hand edge (x = 0.8 m): the polygon ends at
+    the edge, or ``beyond`` it (as the bed does)."""
+    x1, xe = 0.8, 0.8 + (0.2 if beyond else 0.0)
+    return scene.from_dict({
+        "name": "edge", "dx": 0.02, "duration": 1.0, "output_interval": 0.1,
+        "domain": {"xmin": -0.16, "xmax": x1, "zmin": -0.16, "zmax": 0.9},
+        "fluid_regions": [{"box": [0.0, 0.0, x1, 0.3]}],
+        "solids": [{"polygon": [[-0.06, -0.06], [xe, -0.06], [xe, 0.0], [-0.06, 0.0]]},
+                   {"polygon": [[-0.06, 0.0], [0.0, 0.0], [0.0, 0.8], [-0.06, 0.8]]},
+                   {"polygon": [[x1 - 0.6, 0.0], [xe, 0.0], [xe, (xe - x1 + 0.6) / 1.5]]}],
+        "walls": {"sloped_faces": sloped_faces}})
+
+
+@pytest.mark.parametrize("beyond", [False, True])
+def test_a_slope_that_runs_into_the_domains_edge_keeps_its_walls_beyond_it(beyond):
+    """A solid that ends at the domain's edge continues beyond it; fitted walls along its
+    slope replace only the nodes inside the domain and the solids, so the wall beyond the
+    edge is the lattice's, node for node, and no two wall particles are closer than
+    0.6 dx."""
+    from scipy.spatial import cKDTree
+
+    lat = geometry.build(_beach_to_the_edge("lattice", beyond))
+    fit = geometry.build(_beach_to_the_edge("fitted", beyond))
+
+    def outside(g):
+        out = g["wall_x"] > 0.8
+        return np.sort(np.round(g["wall_x"][out], 9) * 1e6 + np.round(g["wall_z"][out], 9))
+
+    assert outside(lat).size > 0
+    np.testing.assert_array_equal(outside(fit), outside(lat))
+    pairs = cKDTree(np.column_stack([fit["wall_x"], fit["wall_z"]])).query_pairs(0.6 * 0.02)
+    assert not pairs
