@@ -44,8 +44,8 @@ class LowestRow:
 
 
 def land(dx, rows, height, speed, duration=1.0):
-    """Run one case; returns (height after 0.1 s, height at the end, guard corrections,
-    fastest speed at the end)."""
+    """Run one case; returns (the height at the third of the 20 snapshots, a tenth of
+    ``duration`` in, the height at the end, guard corrections, fastest speed at the end)."""
     sim = Simulation(still_tank(dx, 3.0, rows * dx, 0.0, duration=duration),
                      progress=False)
     P = sim.particles

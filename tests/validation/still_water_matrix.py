@@ -8,13 +8,21 @@ wall guard's corrections. `tests/physics/test_still_water_walls.py` runs its che
 
     python -m tests.validation.still_water_matrix [dx ...]
     python -m tests.validation.still_water_matrix beaches [dx ...]
+    python -m tests.validation.still_water_matrix beach_density [dx ...]
 
 (default spacings 0.04 and 0.02 m; with ``beaches``, 0.02 m: tanks with a beach of 1:1,
-1:1.5, 1:2 and 1:3, each with its walls from the lattice and fitted to its face, 4 s.)
+1:1.5, 1:2 and 1:3, each with its walls from the lattice and fitted to its face, 4 s;
+with ``beach_density``, the same tanks' fitted beaches as set up, no time step: the
+summation density of the fluid beside the face.)
 """
 
 import sys
 
+import numpy as np
+
+from isph import geometry, operators
+from isph.neighbours import kernel_pairs
+from isph.particles import FLUID, from_scene
 from tests.physics.tanks import run_still, still_tank
 
 THICKNESS = (1.0, 1.5, 2.5, 3.0, 5.0, 10.0)  # spacings
@@ -63,9 +71,36 @@ def beaches(spacings=(0.02,), duration=BEACH_DURATION):
                               flush=True)
 
 
+def beach_density(spacings=(0.02,)):
+    """The fitted beaches of `beaches` as set up: the summation density of the fluid within
+    3 dx of the face, from 3 dx above the bed to 3 dx below the surface (as
+    `tests/test_geometry.py` selects it), its least and largest departure from ρ0 (%)."""
+    for dx in spacings:
+        for slope in SLOPES:
+            for offset in OFFSET:
+                for depth in DEPTH:
+                    sc = still_tank(dx, 3.0, depth, offset, 1.0, slope=slope,
+                                    sloped_faces="fitted")
+                    P = from_scene(sc)
+                    rho = operators.density(kernel_pairs(P.x, P.z, np.ones(P.n, bool),
+                                                         2 * sc.h, sc.h), P.mass, sc.h)
+                    x0, z0, _, _, n_x, n_z = geometry.sloped_faces(sc.solids, sc.domain)[0]
+                    s = (P.x - x0) * n_x + (P.z - z0) * n_z
+                    bed = offset * dx
+                    beside = ((P.kind == FLUID) & (s < 3 * dx) & (P.z > bed + 3 * dx)
+                              & (P.z < bed + depth - 3 * dx))
+                    err = 100.0 * (rho[beside] / sc.rho0 - 1.0)
+                    print(f"dx {dx} beach 1:{slope:g} fitted offset {offset} dx d {depth}: "
+                          f"density beside the face {err.min():+.1f} % to {err.max():+.1f} % "
+                          f"({beside.sum()} particles)", flush=True)
+
+
 if __name__ == "__main__":
-    args = [a for a in sys.argv[1:] if a != "beaches"]
-    if "beaches" in sys.argv[1:]:
+    mode = next((a for a in sys.argv[1:] if a in ("beaches", "beach_density")), None)
+    args = [a for a in sys.argv[1:] if a != mode]
+    if mode == "beaches":
         beaches(tuple(float(a) for a in args) or (0.02,))
+    elif mode == "beach_density":
+        beach_density(tuple(float(a) for a in args) or (0.02,))
     else:
         main(tuple(float(a) for a in args) or (0.04, 0.02))
