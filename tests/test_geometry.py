@@ -89,16 +89,15 @@ def test_fluid_beside_a_slope_starts_at_the_reference_density_a_spacing_off_the_
     clear of the wall guard)."""
     from scipy.spatial import cKDTree
 
+    from tests.physics.tanks import density_beside_the_beach
+
     sc = _slope_tank(0.02, 0.3)
-    P = from_scene(sc)
-    rho = operators.density(kernel_pairs(P.x, P.z, np.ones(P.n, bool), 2 * sc.h, sc.h),
-                            P.mass, sc.h)
+    P, beside, departure = density_beside_the_beach(sc, 3 * sc.dx, 0.3 - 3 * sc.dx)
     x0, z0, x1, z1, n_x, n_z = geometry.sloped_faces(sc.solids, sc.domain)[0]
     fluid = P.kind == FLUID
     s = (P.x - x0) * n_x + (P.z - z0) * n_z
-    beside = fluid & (s < 3 * sc.dx) & (P.z < 0.3 - 3 * sc.dx) & (P.z > 3 * sc.dx)
     assert beside.sum() > 20
-    assert np.abs(rho[beside] / 1000.0 - 1.0).max() < 0.02
+    assert np.abs(departure).max() < 0.02
     front = (P.kind == WALL) & P.ppe_wall
     tree = cKDTree(np.column_stack([P.x[front], P.z[front]]))
     length2 = (x1 - x0) ** 2 + (z1 - z0) ** 2

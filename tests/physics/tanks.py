@@ -7,8 +7,10 @@ import math
 
 import numpy as np
 
+from isph import geometry, operators
 from isph import scene as scene_mod
-from isph.particles import FLUID
+from isph.neighbours import kernel_pairs
+from isph.particles import FLUID, from_scene
 from isph.simulation import Simulation
 
 WIDTH, WALL_HEIGHT, MARGIN = 0.8, 0.8, 0.1  # m
@@ -49,6 +51,19 @@ def still_tank(dx, thickness, depth, offset=0.0, duration=10.0, u_shape=False, s
         "solids": solids,
         "walls": {"sloped_faces": sloped_faces},
     })
+
+
+def density_beside_the_beach(scene, z_low, z_high):
+    """The set-up particles of a tank with a beach (`still_tank(..., slope=...)`): the
+    fluid within 3 dx in front of the beach's face with z_low < z < z_high (m), and its
+    summation density over ρ0 less one. Returns (particles, selection, departure)."""
+    P = from_scene(scene)
+    rho = operators.density(kernel_pairs(P.x, P.z, np.ones(P.n, bool), 2 * scene.h,
+                                         scene.h), P.mass, scene.h)
+    x0, z0, _, _, n_x, n_z = geometry.sloped_faces(scene.solids, scene.domain)[0]
+    s = (P.x - x0) * n_x + (P.z - z0) * n_z
+    beside = (P.kind == FLUID) & (s < 3 * scene.dx) & (P.z < z_high) & (P.z > z_low)
+    return P, beside, rho[beside] / scene.rho0 - 1.0
 
 
 class Stillness:

@@ -18,12 +18,7 @@ summation density of the fluid beside the face.)
 
 import sys
 
-import numpy as np
-
-from isph import geometry, operators
-from isph.neighbours import kernel_pairs
-from isph.particles import FLUID, from_scene
-from tests.physics.tanks import run_still, still_tank
+from tests.physics.tanks import density_beside_the_beach, run_still, still_tank
 
 THICKNESS = (1.0, 1.5, 2.5, 3.0, 5.0, 10.0)  # spacings
 OFFSET = (0.0, 0.3, 0.5)                     # spacings off the lattice
@@ -81,15 +76,10 @@ def beach_density(spacings=(0.02,)):
                 for depth in DEPTH:
                     sc = still_tank(dx, 3.0, depth, offset, 1.0, slope=slope,
                                     sloped_faces="fitted")
-                    P = from_scene(sc)
-                    rho = operators.density(kernel_pairs(P.x, P.z, np.ones(P.n, bool),
-                                                         2 * sc.h, sc.h), P.mass, sc.h)
-                    x0, z0, _, _, n_x, n_z = geometry.sloped_faces(sc.solids, sc.domain)[0]
-                    s = (P.x - x0) * n_x + (P.z - z0) * n_z
                     bed = offset * dx
-                    beside = ((P.kind == FLUID) & (s < 3 * dx) & (P.z > bed + 3 * dx)
-                              & (P.z < bed + depth - 3 * dx))
-                    err = 100.0 * (rho[beside] / sc.rho0 - 1.0)
+                    _, beside, departure = density_beside_the_beach(
+                        sc, bed + 3 * dx, bed + depth - 3 * dx)
+                    err = 100.0 * departure
                     print(f"dx {dx} beach 1:{slope:g} fitted offset {offset} dx d {depth}: "
                           f"density beside the face {err.min():+.1f} % to {err.max():+.1f} % "
                           f"({beside.sum()} particles)", flush=True)
