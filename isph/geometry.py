@@ -265,10 +265,14 @@ def pack_fluid_at_faces(fx, fz, wx, wz, wfront, wnx, wnz, sloped, wet, dx, h,
     ones down the gradient of the number density C = Σ_b W_ab, δr_a = −``step`` h² ∇C_a /
     C_lattice, by at most dx/10, and keeps them a spacing in front of the plane of every
     front wall particle they face (``wfront``, normals ``wnx, wnz``): dx/2 clear of the
-    wall guard, as the lattice leaves fluid beside a face along it. After a first packing
-    (half the iterations) the movable particles' excess, Σ (C/C_lattice − 1) rounded, is
-    taken away, nearest the face first, and the rest packed again, up to three times.
-    Walls (``wx, wz``) do not move."""
+    wall guard, as the lattice leaves fluid beside a face along it, and never above the
+    lattice's top fluid row (`_surface_ceiling`: a particle pushed up there, where a beach
+    meets the surface, was thrown into the air). After a first packing (half the
+    iterations) the movable particles' excess, Σ (C/C_lattice − 1) rounded, is taken away,
+    nearest the face first, or, where it is short, as many particles are added where the
+    fluid is lightest (`_refill_sites`; the lattice cut by a face left it up to 8.6 %
+    light), and the rest packed again, up to three times. Walls (``wx, wz``) do not
+    move."""
     from .kernels import SUPPORT
     fx, fz = fx.copy(), fz.copy()
     d_face = _distance_to_faces(fx, fz, sloped).min(axis=1)
@@ -296,22 +300,90 @@ def pack_fluid_at_faces(fx, fz, wx, wz, wfront, wnx, wnz, sloped, wet, dx, h,
     front = (wx[wfront], wz[wfront], wnx[wfront], wnz[wfront])
     front_tree = cKDTree(np.column_stack(front[:2]))
     s_face = _distance_to_faces(lx, lz, sloped).min(axis=1)
+    ceiling = _surface_ceiling(fx, fz, dx)
     for attempt in range(4):
         for _ in range(iterations if attempt else iterations // 2):
             _pack_step(lx, lz, moving & alive, alive, h, step, c_lattice, dx, front,
-                       front_tree)
+                       front_tree, ceiling)
         if attempt == 3:
             break
         C = _number_density(lx, lz, alive, h)
         excess = int(round(float(np.sum(C[moving & alive] / c_lattice - 1.0))))
-        if excess <= 0:
+        if excess == 0:
             break
-        order = np.flatnonzero(moving & alive)
-        order = order[np.argsort(s_face[order], kind="stable")]
-        alive[order[:excess]] = False
-    fx[local_f], fz[local_f] = lx[nw:], lz[nw:]
-    keep[local_f[~alive[nw:]]] = False
-    return fx[keep], fz[keep]
+        if excess > 0:
+            order = np.flatnonzero(moving & alive)
+            order = order[np.argsort(s_face[order], kind="stable")]
+            alive[order[:excess]] = False
+            continue
+        ax, az = _refill_sites(lx, lz, moving & alive, alive, -excess, h, dx, sloped,
+                               wet, front, front_tree, ceiling)
+        lx, lz = np.concatenate([lx, ax]), np.concatenate([lz, az])
+        moving = np.concatenate([moving, np.ones(ax.size, dtype=bool)])
+        alive = np.concatenate([alive, np.ones(ax.size, dtype=bool)])
+        s_face = np.concatenate([s_face, _distance_to_faces(ax, az, sloped).min(axis=1)])
+    n_local = nw + local_f.size
+    fx[local_f], fz[local_f] = lx[nw:n_local], lz[nw:n_local]
+    keep[local_f[~alive[nw:n_local]]] = False
+    added = alive[n_local:]
+    return (np.concatenate([fx[keep], lx[n_local:][added]]),
+            np.concatenate([fz[keep], lz[n_local:][added]]))
+
+
+def _refill_sites(lx, lz, moving, alive, count, h, dx, sloped, wet, front, front_tree,
+                  ceiling=None):
+    """``count`` new fluid positions (m) where the packed fluid of `pack_fluid_at_faces` is
+    lightest: of the sites half a spacing around the movable particles (``moving``) that lie
+    within the packing band, in water, and a spacing clear of every front wall plane, the one
+    of least number density Σ_b W, one at a time, each counted in the next one's density."""
+    from .kernels import SUPPORT
+    reach = SUPPORT * h
+    angles = np.linspace(0.0, 2.0 * np.pi, 8, endpoint=False)
+    mov = np.flatnonzero(moving)
+    cx = (lx[mov][:, None] + 0.5 * dx * np.cos(angles)[None, :]).ravel()
+    cz = (lz[mov][:, None] + 0.5 * dx * np.sin(angles)[None, :]).ravel()
+    d_face = _distance_to_faces(cx, cz, sloped).min(axis=1)
+    ok = (d_face >= 0.5 * dx) & (d_face < PACKING_BAND * dx)
+    if ceiling is not None:
+        ok &= cz <= ceiling(cx)
+    for c, s in zip(np.cos(np.linspace(0.0, 2.0 * np.pi, 16, endpoint=False)),
+                    np.sin(np.linspace(0.0, 2.0 * np.pi, 16, endpoint=False))):
+        for r in (0.5 * reach, reach):
+            sx, sz = cx + r * c, cz + r * s
+            ok &= wet(sx, sz) | (_distance_to_faces(sx, sz, sloped).min(axis=1) < reach)
+    front_x, front_z, front_nx, front_nz = front
+    _, near = front_tree.query(np.column_stack([cx, cz]), k=8, distance_upper_bound=2.0 * dx)
+    for k in range(near.shape[1]):
+        b = near[:, k]
+        has = b < front_x.size
+        b = np.where(has, b, 0)
+        rx, rz = cx - front_x[b], cz - front_z[b]
+        dn = rx * front_nx[b] + rz * front_nz[b]
+        tx, tz = rx - dn * front_nx[b], rz - dn * front_nz[b]
+        ok &= ~(has & (dn < dx) & (tx * tx + tz * tz <= dx * dx))
+    cx, cz = cx[ok], cz[ok]
+    if cx.size == 0:
+        return cx, cz
+    idx = np.flatnonzero(alive)
+    tree = cKDTree(np.column_stack([lx[idx], lz[idx]]))
+    sig = 10.0 / (7.0 * np.pi * h * h)
+
+    def w(r):
+        q = r / h
+        return sig * 0.25 * (np.maximum(0.0, 2.0 - q) ** 3 - 4.0 * np.maximum(0.0, 1.0 - q) ** 3)
+
+    C = np.zeros(cx.size)
+    for a, near in enumerate(tree.query_ball_point(np.column_stack([cx, cz]), reach)):
+        near = idx[near]
+        C[a] = np.sum(w(np.hypot(lx[near] - cx[a], lz[near] - cz[a])))
+    out = []
+    for _ in range(min(count, cx.size)):
+        a = int(np.argmin(C))
+        out.append(a)
+        C += w(np.hypot(cx - cx[a], cz - cz[a]))
+        C[a] = np.inf
+    out = np.asarray(out, dtype=np.int64)
+    return cx[out], cz[out]
 
 
 def _pairs(lx, lz, alive, reach):
@@ -332,7 +404,21 @@ def _number_density(lx, lz, alive, h):
     return np.where(alive, sig, 0.0) + np.bincount(i, wk, lx.size) + np.bincount(j, wk, lx.size)
 
 
-def _pack_step(lx, lz, moving, alive, h, step, c_lattice, dx, front, front_tree):
+def _surface_ceiling(fx, fz, dx):
+    """The highest fluid node of each lattice column of ``fx, fz`` (m), as a function of x
+    interpolated between the columns: packing never lifts fluid above the surface the
+    lattice's top row draws. Returns f(x) -> z (m)."""
+    col = np.round((fx - fx.min()) / dx).astype(np.int64)
+    top = np.full(col.max() + 1, -np.inf)
+    np.maximum.at(top, col, fz)
+    have = np.isfinite(top)
+    xc = fx.min() + dx * np.flatnonzero(have)
+    zc = top[have]
+    return lambda px: np.interp(px, xc, zc)
+
+
+def _pack_step(lx, lz, moving, alive, h, step, c_lattice, dx, front, front_tree,
+               ceiling=None):
     """One packing iteration of `pack_fluid_at_faces`, in place."""
     from .kernels import SUPPORT
     i, j = _pairs(lx, lz, alive, SUPPORT * h)
@@ -349,8 +435,10 @@ def _pack_step(lx, lz, moving, alive, h, step, c_lattice, dx, front, front_tree)
     big = np.hypot(mx, mz) / (0.1 * dx)
     scale = np.where(big > 1.0, 1.0 / np.maximum(big, 1e-300), 1.0)
     mov = np.flatnonzero(moving)
-    lx[mov] += (mx * scale)[mov]
-    lz[mov] += (mz * scale)[mov]
+    nx_, nz_ = lx[mov] + (mx * scale)[mov], lz[mov] + (mz * scale)[mov]
+    if ceiling is not None:  # no higher than the surface's top row
+        nz_ = np.minimum(nz_, np.maximum(ceiling(nx_), lz[mov]))
+    lx[mov], lz[mov] = nx_, nz_
     # as the wall guard sees it: no closer than a spacing to the plane of a front wall
     # particle it faces (within a spacing sideways), pushed back along its normal
     front_x, front_z, front_nx, front_nz = front

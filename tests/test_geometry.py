@@ -45,9 +45,10 @@ def test_full_support_at_walls_gives_reference_density(tank_scene):
     assert abs(lattice_mass(1000.0, 0.02, sc.h) - 1000 * 0.02**2) < 3e-4 * 1000 * 0.02**2
 
 
-def _slope_tank(dx, offset=0.0, slope=1.5):
+def _slope_tank(dx, offset=0.0, slope=1.5, depth=0.3):
     from tests.physics.tanks import still_tank
-    return still_tank(dx, 3.0, 0.3, offset, duration=1.0, slope=slope, sloped_faces="fitted")
+    return still_tank(dx, 3.0, depth, offset, duration=1.0, slope=slope,
+                      sloped_faces="fitted")
 
 
 def test_a_sloped_face_gets_wall_layers_parallel_to_it():
@@ -113,6 +114,36 @@ def test_fluid_beside_a_slope_starts_at_the_reference_density_a_spacing_off_the_
             side = (rx - d * P.nx[b]) ** 2 + (rz - d * P.nz[b]) ** 2
             if -sc.dx < d and side <= sc.dx**2:
                 assert d >= sc.dx * (1 - 1e-9), (fx[a], fz[a], d / sc.dx)
+
+
+@pytest.mark.parametrize("slope, offset", [(1.0, 0.0), (1.0, 0.5), (2.0, 0.5)])
+def test_the_packing_refills_fluid_beside_a_slope_where_it_is_light(slope, offset):
+    """Beside the beaches where the lattice cut by the face leaves the fluid light (8.4 to
+    8.6 % before the packing added any), the packed fluid's summation density is within
+    3 % of the interior's, 3 dx and more from the bed and the surface (depth 0.31 m)."""
+    from tests.physics.tanks import density_beside_the_beach
+
+    sc = _slope_tank(0.02, offset, slope, 0.31)
+    bed = offset * sc.dx
+    _, beside, departure = density_beside_the_beach(sc, bed + 3 * sc.dx,
+                                                    bed + 0.31 - 3 * sc.dx)
+    assert beside.sum() > 20
+    assert departure.min() > -0.03, departure.min()
+    assert departure.max() < 0.03, departure.max()
+
+
+def test_the_packing_lifts_no_fluid_above_the_surface():
+    """Where a beach's top lies half a spacing under the surface, against the wall, the
+    packed fluid stays at or below the lattice's top row: once a particle was pushed a
+    spacing and a half above it, into the air, and the tank broke up."""
+    from tests.physics.tanks import still_tank
+
+    dx = 0.02
+    fitted = from_scene(still_tank(dx, 3.0, 0.31, 0.5, duration=1.0, slope=2.0,
+                                   sloped_faces="fitted"))
+    lattice = from_scene(still_tank(dx, 3.0, 0.31, 0.5, duration=1.0))
+    top = lattice.z[lattice.kind == FLUID].max()
+    assert fitted.z[fitted.kind == FLUID].max() <= top + 1e-9 * dx
 
 
 def test_walls_along_the_lattice_are_built_as_before_beside_a_slope():
