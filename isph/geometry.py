@@ -267,7 +267,8 @@ def pack_fluid_at_faces(fx, fz, wx, wz, wfront, wnx, wnz, sloped, wet, dx, h,
     front wall particle they face (``wfront``, normals ``wnx, wnz``): dx/2 clear of the
     wall guard, as the lattice leaves fluid beside a face along it, and never above the
     lattice's top fluid row (`_surface_ceiling`: a particle pushed up there, where a beach
-    meets the surface, was thrown into the air). After a first packing (half the
+    meets the surface, was thrown into the air); of two that end closer than dx/2, the
+    movable one is taken away (`_drop_crowded`). After a first packing (half the
     iterations) the movable particles' excess, Σ (C/C_lattice − 1) rounded, is taken away,
     nearest the face first, or, where it is short, as many particles are added where the
     fluid is lightest (`_refill_sites`; the lattice cut by a face left it up to 8.6 %
@@ -305,6 +306,7 @@ def pack_fluid_at_faces(fx, fz, wx, wz, wfront, wnx, wnz, sloped, wet, dx, h,
         for _ in range(iterations if attempt else iterations // 2):
             _pack_step(lx, lz, moving & alive, alive, h, step, c_lattice, dx, front,
                        front_tree, ceiling)
+        _drop_crowded(lx, lz, moving, alive, dx)
         if attempt == 3:
             break
         C = _number_density(lx, lz, alive, h)
@@ -328,6 +330,19 @@ def pack_fluid_at_faces(fx, fz, wx, wz, wfront, wnx, wnz, sloped, wet, dx, h,
     added = alive[n_local:]
     return (np.concatenate([fx[keep], lx[n_local:][added]]),
             np.concatenate([fz[keep], lz[n_local:][added]]))
+
+
+def _drop_crowded(lx, lz, moving, alive, dx):
+    """Of two particles packed closer than half a spacing (two held under the surface's
+    top row slide into one another), the movable one is taken away (``alive`` False), in
+    place; the refill puts fluid back where it is then short."""
+    i, j = _pairs(lx, lz, alive, 0.5 * dx)
+    for a, b in zip(i, j):
+        if alive[a] and alive[b]:
+            if moving[b]:
+                alive[b] = False
+            elif moving[a]:
+                alive[a] = False
 
 
 def _refill_sites(lx, lz, moving, alive, count, h, dx, sloped, wet, front, front_tree,
@@ -436,8 +451,9 @@ def _pack_step(lx, lz, moving, alive, h, step, c_lattice, dx, front, front_tree,
     scale = np.where(big > 1.0, 1.0 / np.maximum(big, 1e-300), 1.0)
     mov = np.flatnonzero(moving)
     nx_, nz_ = lx[mov] + (mx * scale)[mov], lz[mov] + (mz * scale)[mov]
+    z_before = lz[mov]
     if ceiling is not None:  # no higher than the surface's top row
-        nz_ = np.minimum(nz_, np.maximum(ceiling(nx_), lz[mov]))
+        nz_ = np.minimum(nz_, np.maximum(ceiling(nx_), z_before))
     lx[mov], lz[mov] = nx_, nz_
     # as the wall guard sees it: no closer than a spacing to the plane of a front wall
     # particle it faces (within a spacing sideways), pushed back along its normal
@@ -454,6 +470,8 @@ def _pack_step(lx, lz, moving, alive, h, step, c_lattice, dx, front, front_tree,
         close = has & (dn < dx) & (dn > -dx) & (tx * tx + tz * tz <= dx * dx)
         lx[mov] += np.where(close, (dx - dn) * front_nx[b], 0.0)
         lz[mov] += np.where(close, (dx - dn) * front_nz[b], 0.0)
+    if ceiling is not None:  # pushed off a face that faces up: still no higher
+        lz[mov] = np.minimum(lz[mov], np.maximum(ceiling(lx[mov]), z_before))
 
 
 def _lattice_number_density(dx, h):

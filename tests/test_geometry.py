@@ -132,18 +132,26 @@ def test_the_packing_refills_fluid_beside_a_slope_where_it_is_light(slope, offse
     assert departure.max() < 0.03, departure.max()
 
 
-def test_the_packing_lifts_no_fluid_above_the_surface():
-    """Where a beach's top lies half a spacing under the surface, against the wall, the
-    packed fluid stays at or below the lattice's top row: once a particle was pushed a
-    spacing and a half above it, into the air, and the tank broke up."""
+@pytest.mark.parametrize("slope, depth", [(2.0, 0.31), (1.5, 0.30)])
+def test_the_packing_lifts_no_fluid_above_the_surface(slope, depth):
+    """Where a beach's top lies half a spacing under the surface, against the wall (1:2),
+    and at a shoreline (1:1.5), the packed fluid stays at or below the lattice's top row,
+    and no two particles end closer than half a spacing: once a particle was pushed a
+    spacing and a half above it, into the air, and another, held under the row, slid to
+    0.1 dx of its neighbour; both tanks broke up (58 % and 38 % of √(g d))."""
+    from scipy.spatial import cKDTree
+
     from tests.physics.tanks import still_tank
 
     dx = 0.02
-    fitted = from_scene(still_tank(dx, 3.0, 0.31, 0.5, duration=1.0, slope=2.0,
+    fitted = from_scene(still_tank(dx, 3.0, depth, 0.5, duration=1.0, slope=slope,
                                    sloped_faces="fitted"))
-    lattice = from_scene(still_tank(dx, 3.0, 0.31, 0.5, duration=1.0))
-    top = lattice.z[lattice.kind == FLUID].max()
-    assert fitted.z[fitted.kind == FLUID].max() <= top + 1e-9 * dx
+    lattice = from_scene(still_tank(dx, 3.0, depth, 0.5, duration=1.0))
+    fluid = fitted.kind == FLUID
+    assert fitted.z[fluid].max() <= lattice.z[lattice.kind == FLUID].max() + 1e-9 * dx
+    pts = np.column_stack([fitted.x, fitted.z])
+    d, _ = cKDTree(pts).query(pts, k=2)
+    assert d[fluid, 1].min() >= 0.5 * dx
 
 
 def test_walls_along_the_lattice_are_built_as_before_beside_a_slope():

@@ -61,16 +61,17 @@ def test_still_water_beside_the_sloping_designs_beach(sloped_faces):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("slope, offset", [(1.0, 0.5), (2.0, 0.5)])
-def test_still_water_beside_fitted_beaches_that_started_light(slope, offset):
-    """Fitted beaches whose fluid the packing once left 8.6 % light beside the face, or
-    lifted above the surface at the beach's top (1:1 offset 0.5 dx reached 42 % of √(g d),
-    1:2 with its top half a spacing under the surface 58 % once the light fluid was
-    refilled), 4 s at dx = 0.02 m, depth 0.31 m: still, with no help from the guard."""
-    depth = 0.31
+@pytest.mark.parametrize("slope, offset, depth", [(1.0, 0.5, 0.31), (2.0, 0.5, 0.31),
+                                                  (2.0, 0.5, 0.30), (1.5, 0.5, 0.30)])
+def test_still_water_beside_fitted_beaches_that_broke_up(slope, offset, depth):
+    """Fitted beaches that once broke up, 4 s at dx = 0.02 m: 1:1 with the fluid packed
+    8.6 % light beside the face (42 % of √(g d)); 1:2 with its top half a spacing under
+    the surface and at it (58 % once light fluid was refilled, a particle lifted into the
+    air; 56 %); 1:1.5 with its shoreline's top particle slid onto its neighbour (38 %).
+    Still, with no help from the guard."""
     result = run_still(still_tank(0.02, 3.0, depth, offset, duration=4.0, slope=slope,
                                   sloped_faces="fitted"), depth)
-    print(f"1:{slope:g} beach, offset {offset} dx, fitted: {result}")
+    print(f"1:{slope:g} beach, offset {offset} dx, d = {depth} m, fitted: {result}")
     assert result["speed"] < 0.02, result
     assert result["pressure"] < 0.02, result
     assert result["lost"] == 0 and result["guard"] == 0, result
