@@ -272,7 +272,8 @@ def pack_fluid_at_faces(fx, fz, wx, wz, wfront, wnx, wnz, sloped, wet, dx, h,
     iterations) the movable particles' excess, Σ (C/C_lattice − 1) rounded, is taken away,
     nearest the face first, or, where it is short, as many particles are added where the
     fluid is lightest (`_refill_sites`; the lattice cut by a face left it up to 8.6 %
-    light), and the rest packed again, up to three times. Walls (``wx, wz``) do not
+    light), and the rest packed again, up to three times; a last refill is packed in
+    (half the iterations) before the last crowding check. Walls (``wx, wz``) do not
     move."""
     from .kernels import SUPPORT
     fx, fz = fx.copy(), fz.copy()
@@ -307,8 +308,6 @@ def pack_fluid_at_faces(fx, fz, wx, wz, wfront, wnx, wnz, sloped, wet, dx, h,
             _pack_step(lx, lz, moving & alive, alive, h, step, c_lattice, dx, front,
                        front_tree, ceiling)
         _drop_crowded(lx, lz, moving, alive, dx)
-        if attempt == 3:
-            break
         C = _number_density(lx, lz, alive, h)
         excess = int(round(float(np.sum(C[moving & alive] / c_lattice - 1.0))))
         if excess == 0:
@@ -317,13 +316,20 @@ def pack_fluid_at_faces(fx, fz, wx, wz, wfront, wnx, wnz, sloped, wet, dx, h,
             order = np.flatnonzero(moving & alive)
             order = order[np.argsort(s_face[order], kind="stable")]
             alive[order[:excess]] = False
-            continue
-        ax, az = _refill_sites(lx, lz, moving & alive, alive, -excess, h, dx, sloped,
-                               wet, front, front_tree, ceiling)
-        lx, lz = np.concatenate([lx, ax]), np.concatenate([lz, az])
-        moving = np.concatenate([moving, np.ones(ax.size, dtype=bool)])
-        alive = np.concatenate([alive, np.ones(ax.size, dtype=bool)])
-        s_face = np.concatenate([s_face, _distance_to_faces(ax, az, sloped).min(axis=1)])
+        else:  # after the last packing too: what the crowding took away comes back
+            ax, az = _refill_sites(lx, lz, moving & alive, alive, -excess, h, dx, sloped,
+                                   wet, front, front_tree, ceiling)
+            lx, lz = np.concatenate([lx, ax]), np.concatenate([lz, az])
+            moving = np.concatenate([moving, np.ones(ax.size, dtype=bool)])
+            alive = np.concatenate([alive, np.ones(ax.size, dtype=bool)])
+            s_face = np.concatenate([s_face,
+                                     _distance_to_faces(ax, az, sloped).min(axis=1)])
+        if attempt == 3:  # the last refill packed in, without room to crowd again
+            for _ in range(iterations // 2):
+                _pack_step(lx, lz, moving & alive, alive, h, step, c_lattice, dx, front,
+                           front_tree, ceiling)
+            _drop_crowded(lx, lz, moving, alive, dx)
+            break
     n_local = nw + local_f.size
     fx[local_f], fz[local_f] = lx[nw:n_local], lz[nw:n_local]
     keep[local_f[~alive[nw:n_local]]] = False
