@@ -279,12 +279,7 @@ def pack_fluid_at_faces(fx, fz, wx, wz, wfront, wnx, wnz, sloped, wet, dx, h,
     fx, fz = fx.copy(), fz.copy()
     d_face = _distance_to_faces(fx, fz, sloped).min(axis=1)
     reach = SUPPORT * h
-    band = d_face < PACKING_BAND * dx
-    angles = np.linspace(0.0, 2.0 * np.pi, 16, endpoint=False)
-    for c, s in zip(np.cos(angles), np.sin(angles)):
-        for r in (0.5 * reach, reach):
-            sx, sz = fx + r * c, fz + r * s
-            band &= wet(sx, sz) | (_distance_to_faces(sx, sz, sloped).min(axis=1) < reach)
+    band = (d_face < PACKING_BAND * dx) & _support_wet(fx, fz, wet, sloped, reach)
     keep = band | (d_face >= 0.5 * dx)
     if not np.any(band):
         return fx[keep], fz[keep]
@@ -338,6 +333,37 @@ def pack_fluid_at_faces(fx, fz, wx, wz, wfront, wnx, wnz, sloped, wet, dx, h,
             np.concatenate([fz[keep], lz[n_local:][added]]))
 
 
+def _support_wet(px, pz, wet, sloped, reach):
+    """True where the kernel support around a point (m) lies in water or a solid, or within
+    ``reach`` of a sloped face: at 16 points at reach/2 and at reach around it."""
+    ok = np.ones(np.shape(px), dtype=bool)
+    angles = np.linspace(0.0, 2.0 * np.pi, 16, endpoint=False)
+    for c, s in zip(np.cos(angles), np.sin(angles)):
+        for r in (0.5 * reach, reach):
+            sx, sz = px + r * c, pz + r * s
+            ok &= wet(sx, sz) | (_distance_to_faces(sx, sz, sloped).min(axis=1) < reach)
+    return ok
+
+
+def _facing_fronts(x, z, idx, front, front_tree, dx):
+    """The front wall particles (``front``: x, z, nx, nz) within 2 dx of the points
+    ``x[idx], z[idx]``, up to eight each: yields per neighbour rank (b, facing, dn), b the
+    front particle's index, facing True where the point lies within a spacing sideways of
+    its normal (and b exists), dn the point's distance (m) along that normal from its
+    plane; the points are read afresh at each rank, so that a caller may move them."""
+    front_x, front_z, front_nx, front_nz = front
+    _, near = front_tree.query(np.column_stack([x[idx], z[idx]]), k=8,
+                               distance_upper_bound=2.0 * dx)
+    for k in range(near.shape[1]):
+        b = near[:, k]
+        has = b < front_x.size
+        b = np.where(has, b, 0)
+        rx, rz = x[idx] - front_x[b], z[idx] - front_z[b]
+        dn = rx * front_nx[b] + rz * front_nz[b]
+        tx, tz = rx - dn * front_nx[b], rz - dn * front_nz[b]
+        yield b, has & (tx * tx + tz * tz <= dx * dx), dn
+
+
 def _drop_crowded(lx, lz, moving, alive, dx):
     """Of two particles packed closer than half a spacing (two held under the surface's
     top row slide into one another), the movable one is taken away (``alive`` False), in
@@ -367,21 +393,9 @@ def _refill_sites(lx, lz, moving, alive, count, h, dx, sloped, wet, front, front
     ok = (d_face >= 0.5 * dx) & (d_face < PACKING_BAND * dx)
     if ceiling is not None:
         ok &= cz <= ceiling(cx)
-    for c, s in zip(np.cos(np.linspace(0.0, 2.0 * np.pi, 16, endpoint=False)),
-                    np.sin(np.linspace(0.0, 2.0 * np.pi, 16, endpoint=False))):
-        for r in (0.5 * reach, reach):
-            sx, sz = cx + r * c, cz + r * s
-            ok &= wet(sx, sz) | (_distance_to_faces(sx, sz, sloped).min(axis=1) < reach)
-    front_x, front_z, front_nx, front_nz = front
-    _, near = front_tree.query(np.column_stack([cx, cz]), k=8, distance_upper_bound=2.0 * dx)
-    for k in range(near.shape[1]):
-        b = near[:, k]
-        has = b < front_x.size
-        b = np.where(has, b, 0)
-        rx, rz = cx - front_x[b], cz - front_z[b]
-        dn = rx * front_nx[b] + rz * front_nz[b]
-        tx, tz = rx - dn * front_nx[b], rz - dn * front_nz[b]
-        ok &= ~(has & (dn < dx) & (tx * tx + tz * tz <= dx * dx))
+    ok &= _support_wet(cx, cz, wet, sloped, reach)
+    for b, close, dn in _facing_fronts(cx, cz, slice(None), front, front_tree, dx):
+        ok &= ~(close & (dn < dx))
     cx, cz = cx[ok], cz[ok]
     if cx.size == 0:
         return cx, cz
@@ -463,17 +477,9 @@ def _pack_step(lx, lz, moving, alive, h, step, c_lattice, dx, front, front_tree,
     lx[mov], lz[mov] = nx_, nz_
     # as the wall guard sees it: no closer than a spacing to the plane of a front wall
     # particle it faces (within a spacing sideways), pushed back along its normal
-    front_x, front_z, front_nx, front_nz = front
-    _, near = front_tree.query(np.column_stack([lx[mov], lz[mov]]), k=8,
-                               distance_upper_bound=2.0 * dx)
-    for k in range(near.shape[1]):
-        b = near[:, k]
-        has = b < front_x.size
-        b = np.where(has, b, 0)
-        rx, rz = lx[mov] - front_x[b], lz[mov] - front_z[b]
-        dn = rx * front_nx[b] + rz * front_nz[b]
-        tx, tz = rx - dn * front_nx[b], rz - dn * front_nz[b]
-        close = has & (dn < dx) & (dn > -dx) & (tx * tx + tz * tz <= dx * dx)
+    front_nx, front_nz = front[2], front[3]
+    for b, close, dn in _facing_fronts(lx, lz, mov, front, front_tree, dx):
+        close &= (dn < dx) & (dn > -dx)
         lx[mov] += np.where(close, (dx - dn) * front_nx[b], 0.0)
         lz[mov] += np.where(close, (dx - dn) * front_nz[b], 0.0)
     if ceiling is not None:  # pushed off a face that faces up: still no higher
