@@ -9,11 +9,15 @@ wall guard's corrections. `tests/physics/test_still_water_walls.py` runs its che
     python -m tests.validation.still_water_matrix [dx ...]
     python -m tests.validation.still_water_matrix beaches [dx ...]
     python -m tests.validation.still_water_matrix beach_density [dx ...]
+    python -m tests.validation.still_water_matrix fitted_variants
 
 (default spacings 0.04 and 0.02 m; with ``beaches``, 0.02 m: tanks with a beach of 1:1,
 1:1.5, 1:2 and 1:3, each with its walls from the lattice and fitted to its face, 4 s;
 with ``beach_density``, the same tanks' fitted beaches as set up, no time step: the
-summation density of the fluid beside the face.)
+summation density of the fluid beside the face; with ``fitted_variants``, the fitted
+1:1.5 beach at 0.5 dx off the lattice, d 0.30 m, 10 s at 0.02 m, which grows and breaks
+up, and the same beach on the staircase, run again with one setting of the solver changed
+at a time.)
 """
 
 import sys
@@ -85,12 +89,44 @@ def beach_density(spacings=(0.02,)):
                           f"({beside.sum()} particles)", flush=True)
 
 
+VARIANTS = {"as the scene has it": {},
+            "density_weight 0": {"pressure_solver": {"density_weight": 0.0}},
+            "density_weight 0.2": {"pressure_solver": {"density_weight": 0.2}},
+            "gradient symmetric": {"pressure_solver": {"gradient": "symmetric"}},
+            "shifting off": {"shifting": {"enabled": False}}}
+
+
+def fitted_variants(slope=1.5, offset=0.5, depth=0.30, dx=0.02, duration=10.0):
+    """The fitted beach that breaks up over 10 s, and the same beach on the lattice's
+    staircase, each of `VARIANTS` (one scene section's key changed): the fastest particle,
+    the pressure's departure, the guard, or where the run stopped."""
+    from isph import scene as scene_mod
+
+    for name, change in VARIANTS.items():
+        for kind in ("fitted", "lattice"):
+            data = dict(still_tank(dx, 3.0, depth, offset, duration, slope=slope,
+                                   sloped_faces=kind).data)
+            for key, value in change.items():
+                data[key] = {**data.get(key, {}), **value}
+            label = f"beach 1:{slope:g} {kind} offset {offset} dx d {depth}, {name}"
+            try:
+                r = run_still(scene_mod.from_dict(data), depth)
+            except Exception as err:  # an unstable run stops with the solver's reason
+                print(f"{label}: stopped: {err}", flush=True)
+                continue
+            print(f"{label}: fastest {r['speed']:.2e} √(gd), pressure {r['pressure']:.3f} "
+                  f"from hydrostatic, lost {r['lost']}, guard {r['guard']}", flush=True)
+
+
 if __name__ == "__main__":
-    mode = next((a for a in sys.argv[1:] if a in ("beaches", "beach_density")), None)
+    mode = next((a for a in sys.argv[1:]
+                 if a in ("beaches", "beach_density", "fitted_variants")), None)
     args = [a for a in sys.argv[1:] if a != mode]
     if mode == "beaches":
         beaches(tuple(float(a) for a in args) or (0.02,))
     elif mode == "beach_density":
         beach_density(tuple(float(a) for a in args) or (0.02,))
+    elif mode == "fitted_variants":
+        fitted_variants()
     else:
         main(tuple(float(a) for a in args) or (0.04, 0.02))
