@@ -10,6 +10,7 @@ wall guard's corrections. `tests/physics/test_still_water_walls.py` runs its che
     python -m tests.validation.still_water_matrix beaches [dx ...]
     python -m tests.validation.still_water_matrix beach_density [dx ...]
     python -m tests.validation.still_water_matrix fitted_variants
+    python -m tests.validation.still_water_matrix density_history
 
 (default spacings 0.04 and 0.02 m; with ``beaches``, 0.02 m: tanks with a beach of 1:1,
 1:1.5, 1:2 and 1:3, each with its walls from the lattice and fitted to its face, 4 s;
@@ -17,7 +18,8 @@ with ``beach_density``, the same tanks' fitted beaches as set up, no time step: 
 summation density of the fluid beside the face; with ``fitted_variants``, the fitted
 1:1.5 beach at 0.5 dx off the lattice, d 0.30 m, 10 s at 0.02 m, which grows and breaks
 up, and the same beach on the staircase, run again with one setting of the solver changed
-at a time.)
+at a time; with ``density_history``, the same two tanks for 4 s: the least and largest
+summation density of the fluid off the free surface, and where the least is.)
 """
 
 import sys
@@ -118,9 +120,45 @@ def fitted_variants(slope=1.5, offset=0.5, depth=0.30, dx=0.02, duration=10.0):
                   f"from hydrostatic, lost {r['lost']}, guard {r['guard']}", flush=True)
 
 
+class DensityHistory:
+    """A writer that prints, per snapshot, the least and largest summation density (ρ/ρ0
+    less one, %) of the fluid off the free surface, where the least is, and how many
+    depart by more than 1 %."""
+
+    def __init__(self, label, stepper):
+        self.label, self.stepper = label, stepper
+
+    def snapshot(self, t, P, status=None):
+        import numpy as np
+
+        from isph.particles import FLUID
+
+        off = np.flatnonzero((P.kind == FLUID) & ~self.stepper.free)
+        e = 100.0 * (P.rho[off] / self.stepper.rho0 - 1.0)
+        k = int(np.argmin(e))
+        print(f"{self.label}, t {t:.1f} s: density {e[k]:+.2f} % at ({P.x[off][k]:.3f}, "
+              f"{P.z[off][k]:.3f}) m to {e.max():+.2f} %, {int(np.sum(np.abs(e) > 1))} "
+              f"beyond 1 %", flush=True)
+
+    def gauges(self, *args, **kwargs):
+        pass
+
+
+def density_history(slope=1.5, offset=0.5, depth=0.30, dx=0.02, duration=4.0):
+    """The tank of `fitted_variants`, fitted and on the staircase: `DensityHistory`."""
+    from isph.simulation import Simulation
+
+    for kind in ("fitted", "lattice"):
+        sim = Simulation(still_tank(dx, 3.0, depth, offset, duration, slope=slope,
+                                    sloped_faces=kind), progress=False)
+        sim.run(DensityHistory(f"beach 1:{slope:g} {kind} offset {offset} dx d {depth}",
+                               sim.stepper))
+
+
 if __name__ == "__main__":
     mode = next((a for a in sys.argv[1:]
-                 if a in ("beaches", "beach_density", "fitted_variants")), None)
+                 if a in ("beaches", "beach_density", "fitted_variants",
+                          "density_history")), None)
     args = [a for a in sys.argv[1:] if a != mode]
     if mode == "beaches":
         beaches(tuple(float(a) for a in args) or (0.02,))
@@ -128,5 +166,7 @@ if __name__ == "__main__":
         beach_density(tuple(float(a) for a in args) or (0.02,))
     elif mode == "fitted_variants":
         fitted_variants()
+    elif mode == "density_history":
+        density_history()
     else:
         main(tuple(float(a) for a in args) or (0.04, 0.02))
