@@ -377,18 +377,26 @@ def _drop_crowded(lx, lz, moving, alive, dx):
                 alive[a] = False
 
 
+REFILL_OFFSET = 0.6
+"""Refill sites lie this many spacings from a movable particle (`_refill_sites`)..."""
+REFILL_CLEARANCE = 0.55
+"""... and at least this many from every particle and from each other, clear of the
+crowding check's dx/2 (`_drop_crowded`)."""
+
+
 def _refill_sites(lx, lz, moving, alive, count, h, dx, sloped, wet, front, front_tree,
                   ceiling=None):
     """``count`` new fluid positions (m) where the packed fluid of `pack_fluid_at_faces` is
-    lightest: of the sites half a spacing around the movable particles (``moving``) that lie
-    within the packing band, in water, and a spacing clear of every front wall plane, the one
-    of least number density Σ_b W, one at a time, each counted in the next one's density."""
+    lightest: of the sites `REFILL_OFFSET` spacings around the movable particles (``moving``) that lie
+    within the packing band, in water, a spacing clear of every front wall plane and
+    `REFILL_CLEARANCE` spacings clear of every particle, the one of least number density
+    Σ_b W, one at a time, each counted in the next one's density and kept clear of."""
     from .kernels import SUPPORT
     reach = SUPPORT * h
     angles = np.linspace(0.0, 2.0 * np.pi, 8, endpoint=False)
     mov = np.flatnonzero(moving)
-    cx = (lx[mov][:, None] + 0.5 * dx * np.cos(angles)[None, :]).ravel()
-    cz = (lz[mov][:, None] + 0.5 * dx * np.sin(angles)[None, :]).ravel()
+    cx = (lx[mov][:, None] + REFILL_OFFSET * dx * np.cos(angles)[None, :]).ravel()
+    cz = (lz[mov][:, None] + REFILL_OFFSET * dx * np.sin(angles)[None, :]).ravel()
     d_face = _distance_to_faces(cx, cz, sloped).min(axis=1)
     ok = (d_face >= 0.5 * dx) & (d_face < PACKING_BAND * dx)
     if ceiling is not None:
@@ -396,11 +404,13 @@ def _refill_sites(lx, lz, moving, alive, count, h, dx, sloped, wet, front, front
     ok &= _support_wet(cx, cz, wet, sloped, reach)
     for b, close, dn in _facing_fronts(cx, cz, slice(None), front, front_tree, dx):
         ok &= ~(close & (dn < dx))
+    idx = np.flatnonzero(alive)
+    tree = cKDTree(np.column_stack([lx[idx], lz[idx]]))
+    clear, _ = tree.query(np.column_stack([cx, cz]))
+    ok &= clear >= REFILL_CLEARANCE * dx
     cx, cz = cx[ok], cz[ok]
     if cx.size == 0:
         return cx, cz
-    idx = np.flatnonzero(alive)
-    tree = cKDTree(np.column_stack([lx[idx], lz[idx]]))
     sig = 10.0 / (7.0 * np.pi * h * h)
 
     def w(r):
@@ -415,8 +425,9 @@ def _refill_sites(lx, lz, moving, alive, count, h, dx, sloped, wet, front, front
     for _ in range(min(count, cx.size)):
         a = int(np.argmin(C))
         out.append(a)
-        C += w(np.hypot(cx - cx[a], cz - cz[a]))
-        C[a] = np.inf
+        d = np.hypot(cx - cx[a], cz - cz[a])
+        C += w(d)
+        C[d < REFILL_CLEARANCE * dx] = np.inf  # the next site clear of this one too
     out = np.asarray(out, dtype=np.int64)
     return cx[out], cz[out]
 
@@ -443,13 +454,32 @@ def _surface_ceiling(fx, fz, dx):
     """The highest fluid node of each lattice column of ``fx, fz`` (m), as a function of x
     interpolated between the columns: packing never lifts fluid above the surface the
     lattice's top row draws. Returns f(x) -> z (m)."""
-    col = np.round((fx - fx.min()) / dx).astype(np.int64)
+    x0 = fx.min()
+    col = np.round((fx - x0) / dx).astype(np.int64)
     top = np.full(col.max() + 1, -np.inf)
     np.maximum.at(top, col, fz)
-    have = np.isfinite(top)
-    xc = fx.min() + dx * np.flatnonzero(have)
-    zc = top[have]
-    return lambda px: np.interp(px, xc, zc)
+
+    # each column's nearest column with water (itself where it has some)
+    wet_cols = np.flatnonzero(np.isfinite(top))
+    k = np.clip(np.searchsorted(wet_cols, np.arange(top.size)), 1, max(wet_cols.size - 1, 1))
+    lower, upper = wet_cols[k - 1], wet_cols[np.minimum(k, wet_cols.size - 1)]
+    nearest = np.where(np.arange(top.size) - lower <= upper - np.arange(top.size), lower, upper)
+    nearest_top = top[nearest]
+
+    def ceiling(px):
+        c = np.clip((np.asarray(px) - x0) / dx, 0.0, top.size - 1.0)
+        i0 = np.minimum(np.floor(c).astype(np.int64), top.size - 1)
+        i1 = np.minimum(i0 + 1, top.size - 1)
+        t0, t1, frac = top[i0], top[i1], c - i0
+        both = np.isfinite(t0) & np.isfinite(t1)
+        # between two columns of water, the line between their tops; beside or over a
+        # column without water (a solid, a gap between basins), the top of the nearest
+        # column with water
+        line = np.where(both, t0, 0.0) + frac * (np.where(both, t1, 0.0)
+                                                 - np.where(both, t0, 0.0))
+        return np.where(both, line, nearest_top[np.round(c).astype(np.int64)])
+
+    return ceiling
 
 
 def _pack_step(lx, lz, moving, alive, h, step, c_lattice, dx, front, front_tree,

@@ -154,6 +154,24 @@ def test_the_packing_lifts_no_fluid_above_the_surface(slope, depth):
     assert d[fluid, 1].min() >= 0.5 * dx
 
 
+def test_the_surface_ceiling_follows_each_basin_and_not_the_gap_between_them():
+    """The packing's ceiling (`geometry._surface_ceiling`) is each water column's top row,
+    interpolated only between columns that both hold water: beside or over a column
+    without any (a structure between two basins) it is the top of the nearest column with
+    water. It once drew
+    a line from one basin's surface to the other's, half a spacing into the gap 0.45 dx
+    above the lower basin's top row and 0.45 dx below the higher one's."""
+    dx = 0.02
+    cols = np.r_[np.arange(5), np.arange(8, 13)]          # a gap of three columns
+    tops = np.where(cols < 5, 0.30, 0.10) + np.where(cols == 12, dx, 0.0)
+    fx = np.concatenate([np.full(k + 1, c * dx) for c, k in zip(cols, range(10))])
+    fz = np.concatenate([t - dx * np.arange(k + 1) for t, k in zip(tops, range(10))])
+    ceiling = geometry._surface_ceiling(fx, fz, dx)
+    x = dx * np.array([2.5, 4.0, 4.3, 5.2, 6.8, 7.7, 8.0, 11.5])
+    np.testing.assert_allclose(ceiling(x), [0.30, 0.30, 0.30, 0.30, 0.10, 0.10, 0.10, 0.11],
+                               atol=1e-12)
+
+
 def test_walls_along_the_lattice_are_built_as_before_beside_a_slope():
     """The beach changes only the walls behind its face: the left wall, far from it, is
     the lattice's nodes, as in the tank without it."""
