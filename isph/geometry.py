@@ -272,9 +272,9 @@ def pack_fluid_at_faces(fx, fz, wx, wz, wfront, wnx, wnz, sloped, wet, dx, h,
     iterations) the movable particles' excess, Σ (C/C_lattice − 1) rounded, is taken away,
     nearest the face first, or, where it is short, as many particles are added where the
     fluid is lightest (`_refill_sites`; the lattice cut by a face left it up to 8.6 %
-    light), and the rest packed again, up to three times; a last refill is packed in
-    (half the iterations) before the last crowding check. Walls (``wx, wz``) do not
-    move."""
+    light), and the rest packed again; after the fourth packing a last correction of
+    either kind is packed in (half the iterations) before a last crowding check. Walls
+    (``wx, wz``) do not move."""
     from .kernels import SUPPORT
     fx, fz = fx.copy(), fz.copy()
     d_face = _distance_to_faces(fx, fz, sloped).min(axis=1)
@@ -311,7 +311,7 @@ def pack_fluid_at_faces(fx, fz, wx, wz, wfront, wnx, wnz, sloped, wet, dx, h,
             order = np.flatnonzero(moving & alive)
             order = order[np.argsort(s_face[order], kind="stable")]
             alive[order[:excess]] = False
-        else:  # after the last packing too: what the crowding took away comes back
+        else:  # short, also of what the crowding took away: refilled
             ax, az = _refill_sites(lx, lz, moving & alive, alive, -excess, h, dx, sloped,
                                    wet, front, front_tree, ceiling)
             lx, lz = np.concatenate([lx, ax]), np.concatenate([lz, az])
@@ -319,7 +319,7 @@ def pack_fluid_at_faces(fx, fz, wx, wz, wfront, wnx, wnz, sloped, wet, dx, h,
             alive = np.concatenate([alive, np.ones(ax.size, dtype=bool)])
             s_face = np.concatenate([s_face,
                                      _distance_to_faces(ax, az, sloped).min(axis=1)])
-        if attempt == 3:  # the last refill packed in, without room to crowd again
+        if attempt == 3:  # the last correction packed in
             for _ in range(iterations // 2):
                 _pack_step(lx, lz, moving & alive, alive, h, step, c_lattice, dx, front,
                            front_tree, ceiling)
