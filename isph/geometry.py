@@ -385,7 +385,7 @@ crowding check's dx/2 (`_drop_crowded`)."""
 
 
 def _refill_sites(lx, lz, moving, alive, count, h, dx, sloped, wet, front, front_tree,
-                  ceiling=None):
+                  ceiling):
     """``count`` new fluid positions (m) where the packed fluid of `pack_fluid_at_faces` is
     lightest: of the sites `REFILL_OFFSET` spacings around the movable particles (``moving``) that lie
     within the packing band, in water, a spacing clear of every front wall plane and
@@ -398,9 +398,7 @@ def _refill_sites(lx, lz, moving, alive, count, h, dx, sloped, wet, front, front
     cx = (lx[mov][:, None] + REFILL_OFFSET * dx * np.cos(angles)[None, :]).ravel()
     cz = (lz[mov][:, None] + REFILL_OFFSET * dx * np.sin(angles)[None, :]).ravel()
     d_face = _distance_to_faces(cx, cz, sloped).min(axis=1)
-    ok = (d_face >= 0.5 * dx) & (d_face < PACKING_BAND * dx)
-    if ceiling is not None:
-        ok &= cz <= ceiling(cx)
+    ok = (d_face >= 0.5 * dx) & (d_face < PACKING_BAND * dx) & (cz <= ceiling(cx))
     ok &= _support_wet(cx, cz, wet, sloped, reach)
     for b, close, dn in _facing_fronts(cx, cz, slice(None), front, front_tree, dx):
         ok &= ~(close & (dn < dx))
@@ -411,22 +409,15 @@ def _refill_sites(lx, lz, moving, alive, count, h, dx, sloped, wet, front, front
     cx, cz = cx[ok], cz[ok]
     if cx.size == 0:
         return cx, cz
-    sig = 10.0 / (7.0 * np.pi * h * h)
-
-    def w(r):
-        q = r / h
-        return sig * 0.25 * (np.maximum(0.0, 2.0 - q) ** 3 - 4.0 * np.maximum(0.0, 1.0 - q) ** 3)
-
-    C = np.zeros(cx.size)
-    for a, near in enumerate(tree.query_ball_point(np.column_stack([cx, cz]), reach)):
-        near = idx[near]
-        C[a] = np.sum(w(np.hypot(lx[near] - cx[a], lz[near] - cz[a])))
+    near = cKDTree(np.column_stack([cx, cz])).sparse_distance_matrix(
+        tree, reach, output_type="ndarray")
+    C = np.bincount(near["i"], _spline(near["v"], h), cx.size)
     out = []
     for _ in range(min(count, cx.size)):
         a = int(np.argmin(C))
         out.append(a)
         d = np.hypot(cx - cx[a], cz - cz[a])
-        C += w(d)
+        C += _spline(d, h)
         C[d < REFILL_CLEARANCE * dx] = np.inf  # the next site clear of this one too
     out = np.asarray(out, dtype=np.int64)
     return cx[out], cz[out]
@@ -440,14 +431,20 @@ def _pairs(lx, lz, alive, reach):
     return idx[i], idx[j]
 
 
+def _spline(r, h):
+    """The cubic spline W(r, h) of `isph.kernels` (1/m²), on numpy arrays of r (m)."""
+    q = r / h
+    sig = 10.0 / (7.0 * np.pi * h * h)
+    return sig * 0.25 * (np.maximum(0.0, 2.0 - q) ** 3 - 4.0 * np.maximum(0.0, 1.0 - q) ** 3)
+
+
 def _number_density(lx, lz, alive, h):
     """C_a = Σ_b W_ab, self included (1/m²), over the particles flagged ``alive``."""
     from .kernels import SUPPORT
     i, j = _pairs(lx, lz, alive, SUPPORT * h)
-    q = np.hypot(lx[i] - lx[j], lz[i] - lz[j]) / h
-    sig = 10.0 / (7.0 * np.pi * h * h)
-    wk = sig * 0.25 * (np.maximum(0.0, 2.0 - q) ** 3 - 4.0 * np.maximum(0.0, 1.0 - q) ** 3)
-    return np.where(alive, sig, 0.0) + np.bincount(i, wk, lx.size) + np.bincount(j, wk, lx.size)
+    wk = _spline(np.hypot(lx[i] - lx[j], lz[i] - lz[j]), h)
+    return (np.where(alive, _spline(0.0, h), 0.0) + np.bincount(i, wk, lx.size)
+            + np.bincount(j, wk, lx.size))
 
 
 def _surface_ceiling(fx, fz, dx):
@@ -483,7 +480,7 @@ def _surface_ceiling(fx, fz, dx):
 
 
 def _pack_step(lx, lz, moving, alive, h, step, c_lattice, dx, front, front_tree,
-               ceiling=None):
+               ceiling):
     """One packing iteration of `pack_fluid_at_faces`, in place."""
     from .kernels import SUPPORT
     i, j = _pairs(lx, lz, alive, SUPPORT * h)
@@ -502,9 +499,8 @@ def _pack_step(lx, lz, moving, alive, h, step, c_lattice, dx, front, front_tree,
     mov = np.flatnonzero(moving)
     nx_, nz_ = lx[mov] + (mx * scale)[mov], lz[mov] + (mz * scale)[mov]
     z_before = lz[mov]
-    if ceiling is not None:  # no higher than the surface's top row
-        nz_ = np.minimum(nz_, np.maximum(ceiling(nx_), z_before))
-    lx[mov], lz[mov] = nx_, nz_
+    lx[mov] = nx_  # no higher than the surface's top row
+    lz[mov] = np.minimum(nz_, np.maximum(ceiling(nx_), z_before))
     # as the wall guard sees it: no closer than a spacing to the plane of a front wall
     # particle it faces (within a spacing sideways), pushed back along its normal
     front_nx, front_nz = front[2], front[3]
@@ -512,8 +508,8 @@ def _pack_step(lx, lz, moving, alive, h, step, c_lattice, dx, front, front_tree,
         close &= (dn < dx) & (dn > -dx)
         lx[mov] += np.where(close, (dx - dn) * front_nx[b], 0.0)
         lz[mov] += np.where(close, (dx - dn) * front_nz[b], 0.0)
-    if ceiling is not None:  # pushed off a face that faces up: still no higher
-        lz[mov] = np.minimum(lz[mov], np.maximum(ceiling(lx[mov]), z_before))
+    # pushed off a face that faces up: still no higher
+    lz[mov] = np.minimum(lz[mov], np.maximum(ceiling(lx[mov]), z_before))
 
 
 def _lattice_number_density(dx, h):
@@ -522,10 +518,7 @@ def _lattice_number_density(dx, h):
     n = int(math.ceil(SUPPORT * h / dx)) + 1
     k = np.arange(-n, n + 1) * dx
     X, Z = np.meshgrid(k, k)
-    q = np.hypot(X, Z) / h
-    sig = 10.0 / (7.0 * np.pi * h * h)
-    return float(np.sum(sig * 0.25 * (np.maximum(0.0, 2.0 - q) ** 3
-                                      - 4.0 * np.maximum(0.0, 1.0 - q) ** 3)))
+    return float(np.sum(_spline(np.hypot(X, Z), h)))
 
 
 class ThinSolidError(ValueError):

@@ -158,9 +158,9 @@ def test_the_surface_ceiling_follows_each_basin_and_not_the_gap_between_them():
     """The packing's ceiling (`geometry._surface_ceiling`) is each water column's top row,
     interpolated only between columns that both hold water: beside or over a column
     without any (a structure between two basins) it is the top of the nearest column with
-    water. It once drew
-    a line from one basin's surface to the other's, half a spacing into the gap 0.45 dx
-    above the lower basin's top row and 0.45 dx below the higher one's."""
+    water. It once drew a line from one basin's surface to the other's, half a spacing
+    into the gap 0.45 dx above the lower basin's top row and 0.45 dx below the higher
+    one's."""
     dx = 0.02
     cols = np.r_[np.arange(5), np.arange(8, 13)]          # a gap of three columns
     tops = np.where(cols < 5, 0.30, 0.10) + np.where(cols == 12, dx, 0.0)

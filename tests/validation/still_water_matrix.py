@@ -156,17 +156,11 @@ def density_history(slope=1.5, offset=0.5, depth=0.30, dx=0.02, duration=4.0):
 
 
 if __name__ == "__main__":
-    mode = next((a for a in sys.argv[1:]
-                 if a in ("beaches", "beach_density", "fitted_variants",
-                          "density_history")), None)
-    args = [a for a in sys.argv[1:] if a != mode]
-    if mode == "beaches":
-        beaches(tuple(float(a) for a in args) or (0.02,))
-    elif mode == "beach_density":
-        beach_density(tuple(float(a) for a in args) or (0.02,))
-    elif mode == "fitted_variants":
-        fitted_variants()
-    elif mode == "density_history":
-        density_history()
-    else:
-        main(tuple(float(a) for a in args) or (0.04, 0.02))
+    # a mode's spacings from the command line, or its own defaults
+    modes = {"beaches": lambda dxs: beaches(dxs or (0.02,)),
+             "beach_density": lambda dxs: beach_density(dxs or (0.02,)),
+             "fitted_variants": lambda dxs: fitted_variants(),
+             "density_history": lambda dxs: density_history()}
+    mode = next((a for a in sys.argv[1:] if a in modes), None)
+    spacings = tuple(float(a) for a in sys.argv[1:] if a != mode)
+    modes.get(mode, lambda dxs: main(dxs or (0.04, 0.02)))(spacings)
