@@ -82,7 +82,8 @@ class ProjectionStep:
     The terms that run are decided once from the scene (``terms``): gravity, the
     pressure projection and the centred position update always; laminar viscosity when
     ν > 0; SPS turbulence when `physics.turbulence` is `sps`; porous drag when the scene
-    has `porous` zones; shifting when enabled. A term that is off costs nothing: its
+    has `porous` zones; shifting when enabled; the collisions of surface particles with
+    each other and with walls when `free_surface` gives their distances. A term that is off costs nothing: its
     kernels are never called. Each optional term has its own timer.
     """
 
@@ -107,6 +108,7 @@ class ProjectionStep:
         self.div_threshold = fs.divergence_threshold
         self.rho_threshold = fs.density_threshold
         self.collision_distance = fs.collision_distance * self.dx
+        self.wall_collision_distance = fs.wall_collision_distance * self.dx
         sh = scene.shifting
         self.shifting = sh.enabled
         self.shift_coefficient = sh.coefficient
@@ -128,6 +130,8 @@ class ProjectionStep:
             self.terms.append("shifting")
         if self.collision_distance > 0.0:
             self.terms.append("surface_collisions")
+        if self.wall_collision_distance > 0.0:
+            self.terms.append("wall_collisions")
         self.timers = Timers()
         self.last_solve = pressure_poisson.SolveStats()
         self.free = np.zeros(particles.n, bool)
@@ -329,6 +333,23 @@ class ProjectionStep:
                                        self.collision_distance)
             u_new += du
             w_new += dw
+        if self.wall_collision_distance > 0.0:
+            # surface particles landing on a solid face, which the wall's pressure stops
+            # only after a few steps; walls move with the velocity they end the step with
+            # (timed as its own term)
+            T.add("correction", time.perf_counter() - t0)
+            t0 = time.perf_counter()
+            u_wall = np.where(fluid, 0.0, P.u)
+            if moving is not None:
+                u_wall[mover] = u_mover
+            du, dw = collision.collide_walls(xs, zs, u_new, w_new, fluid, free, P.ppe_wall,
+                                             P.nx, P.nz, u_wall, np.where(fluid, 0.0, P.w),
+                                             start, index, self.wall_collision_distance,
+                                             self.dx)
+            u_new += du
+            w_new += dw
+            T.add("wall_collisions", time.perf_counter() - t0)
+            t0 = time.perf_counter()
         x_new = P.x + 0.5 * dt * (P.u + u_new)
         z_new = P.z + 0.5 * dt * (P.w + w_new)
         if moving is not None:

@@ -63,12 +63,14 @@ class PressureSolver:
 
 @dataclass(frozen=True)
 class FreeSurface:
-    """Free-surface detection (`isph.free_surface`): the ∇·r and ρ/ρ0 thresholds, and
-    the surface-collision distance in units of dx (0: off)."""
+    """Free-surface detection (`isph.free_surface`): the ∇·r and ρ/ρ0 thresholds, the
+    surface-collision distance between particles and the one from a solid's face, in
+    units of dx (0: off)."""
 
     divergence_threshold: float
     density_threshold: float
     collision_distance: float
+    wall_collision_distance: float
 
 
 @dataclass(frozen=True)

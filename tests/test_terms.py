@@ -10,7 +10,8 @@ from isph.simulation import Simulation
 PATCHED = [(integrator.porous, "drag_rates"), (integrator.porous, "apply_drag"),
            (integrator.turbulence, "sps_acceleration"),
            (integrator.viscosity, "viscous_acceleration"),
-           (integrator.shifting, "shift"), (integrator.collision, "collide")]
+           (integrator.shifting, "shift"), (integrator.collision, "collide"),
+           (integrator.collision, "collide_walls")]
 
 
 @pytest.fixture
@@ -51,16 +52,16 @@ def test_declared_terms_run_and_are_timed(tank_scene, calls):
     scene = scene_mod.from_dict(tank_scene(
         width=0.3, depth=0.2, dx=0.02, physics={"turbulence": "sps"},
         porous=[{"polygon": zone, "drag_coefficient": 1.25}],
-        free_surface={"collision_distance": 0.5}))
+        free_surface={"collision_distance": 0.5, "wall_collision_distance": 0.5}))
     sim = run_steps(scene)
     # with SPS on, the laminar viscosity is summed in SPS's strain-rate pass and timed
     # with it: its own kernel is not called
     assert calls == {"drag_rates": 3, "apply_drag": 3, "sps_acceleration": 3, "shift": 3,
-                     "collide": 3}
+                     "collide": 3, "collide_walls": 3}
     assert sim.stepper.terms == ["gravity", "pressure_projection", "laminar_viscosity",
                                  "sps_turbulence", "porous_drag", "shifting",
-                                 "surface_collisions"]
-    for term in ("sps_turbulence", "porous_drag", "shifting"):
+                                 "surface_collisions", "wall_collisions"]
+    for term in ("sps_turbulence", "porous_drag", "shifting", "wall_collisions"):
         assert sim.stepper.timers[term] > 0.0
     meta = sim.metadata()
     assert meta["physics_terms"].split() == sim.stepper.terms

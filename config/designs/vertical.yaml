@@ -38,5 +38,6 @@ probes:                      # on the caisson's front wall, half a spacing in fr
 # flume keeps its still-water level (and the design its freeboard)
 overtopping: {return: recirculate}   # the line: the caisson's rear crest edge
 physics: {turbulence: sps, smagorinsky: 0.1}
-# surface particles closer than half a spacing stop approaching (docs/method.md, free surface)
-free_surface: {collision_distance: 0.5}
+# surface particles closer than half a spacing stop approaching each other, and stop
+# approaching a solid within half a spacing of its face (docs/method.md, free surface)
+free_surface: {collision_distance: 0.5, wall_collision_distance: 0.5}

@@ -21,6 +21,22 @@ e_ab = (r_a − r_b)/r_ab. Each pair's change to a is the opposite of its change
 momentum is conserved exactly, and a pair that is parting or farther apart than δ is not
 touched: the term does nothing to a well-spaced flow. Interior pairs are left to the
 pressure, which keeps them apart.
+
+The same collision with a solid (`collide_walls`, `free_surface.wall_collision_distance`):
+a surface particle a closer than δ_w to the face of a front wall particle b (the face lies
+half a spacing in front of b, along b's outward normal n_b) and approaching it loses its
+normal velocity relative to the wall,
+
+    Δu_a = −((u_a − u_b)·n_b) n_b   for (r_a − r_b)·n_b − dx/2 < δ_w and (u_a − u_b)·n_b < 0,
+
+the wall taking the whole change (restitution 0 against a body that does not move for it;
+u_b is the paddle's velocity where b is the paddle's). Water landing on a wall with its
+surface at P = 0 is otherwise stopped by the wall's solved pressure only after about
+2.5 steps, w × 5 ms at Δt = 2 ms: at dx = 0.01 m a film landing at 1 m/s sank onto the
+face, where the no-penetration guard caught it (docs/validation.md, the crest's film).
+With δ_w = dx/2, the first fluid row's spacing from the face, a landing is stopped in the
+step in which its prediction enters that half spacing. A particle resting or moving along
+the wall, or leaving it, is not touched, and neither is the fluid below the surface.
 """
 
 import math
@@ -69,3 +85,56 @@ def collide(x, z, u, w, fluid, surface, start, index, distance):
                     np.ascontiguousarray(fluid, dtype=np.bool_),
                     np.ascontiguousarray(surface, dtype=np.bool_),
                     start, index, float(distance))
+
+
+@njit(cache=True, parallel=True)
+def _collide_walls(x, z, u, w, fluid, surface, front, nx, nz, u_wall, w_wall, start, index,
+                   reach, side):
+    n = x.shape[0]
+    du = np.zeros(n)
+    dw = np.zeros(n)
+    for a in prange(n):
+        if not (fluid[a] and surface[a]):
+            continue
+        ua = u[a]
+        wa = w[a]
+        for k in range(start[a], start[a + 1]):
+            b = index[k]
+            if not front[b]:
+                continue
+            d = (x[a] - x[b]) * nx[b] + (z[a] - z[b]) * nz[b]
+            # the face the particle is at, and within a spacing of b sideways (the
+            # guard's own tests, `boundaries.no_penetration`)
+            if d >= reach or d < -2.0 * side:
+                continue
+            tx = (x[a] - x[b]) - d * nx[b]
+            tz = (z[a] - z[b]) - d * nz[b]
+            if tx * tx + tz * tz > 4.0 * side * side:
+                continue
+            vn = (ua - u_wall[b]) * nx[b] + (wa - w_wall[b]) * nz[b]
+            if vn < 0.0:
+                ua -= vn * nx[b]
+                wa -= vn * nz[b]
+        du[a] = ua - u[a]
+        dw[a] = wa - w[a]
+    return du, dw
+
+
+def collide_walls(x, z, u, w, fluid, surface, front, nx, nz, u_wall, w_wall, start, index,
+                  distance, dx):
+    """Velocity changes (Δu, Δw) in m/s that stop surface particles approaching a solid
+    face within ``distance`` (m) of it (module docstring). (x, z): positions (m) at which
+    the neighbour list (start, index) was built; (u, w): velocities (m/s); ``front``: the
+    wall particles that face the fluid, with outward normals (nx, nz) and velocities
+    (u_wall, w_wall) in m/s; ``dx``: the particle spacing (m), the face lying dx/2 in
+    front of each front particle."""
+    f64 = np.float64
+    return _collide_walls(np.ascontiguousarray(x, dtype=f64), np.ascontiguousarray(z, dtype=f64),
+                          np.ascontiguousarray(u, dtype=f64), np.ascontiguousarray(w, dtype=f64),
+                          np.ascontiguousarray(fluid, dtype=np.bool_),
+                          np.ascontiguousarray(surface, dtype=np.bool_),
+                          np.ascontiguousarray(front, dtype=np.bool_),
+                          np.ascontiguousarray(nx, dtype=f64), np.ascontiguousarray(nz, dtype=f64),
+                          np.ascontiguousarray(u_wall, dtype=f64),
+                          np.ascontiguousarray(w_wall, dtype=f64),
+                          start, index, float(distance + 0.5 * dx), float(0.5 * dx))

@@ -199,6 +199,7 @@ properties:
       divergence_threshold: {type: number, minimum: 0, maximum: 2, default: 1.5}
       density_threshold: {type: number, minimum: 0, maximum: 1, default: 0.0}
       collision_distance: {type: number, minimum: 0, maximum: 1, default: 0.0}
+      wall_collision_distance: {type: number, minimum: 0, maximum: 1, default: 0.0}
   time_step:
     type: object
     additionalProperties: false

@@ -20,14 +20,15 @@ SLOPE_RISE = 0.4  # m: a beach in the tank rises this high, above the water
 
 
 def still_tank(dx, thickness, depth, offset=0.0, duration=10.0, u_shape=False, slope=None,
-               sloped_faces="lattice"):
+               sloped_faces="lattice", free_surface=None):
     """The scene of a tank ``WIDTH`` wide filled to ``depth`` (m) with walls and bed
     ``thickness`` spacings thick, its inner faces ``offset`` spacings off the lattice's
     cell edges; ``u_shape``: one U polygon instead of three abutting rectangles;
     ``slope``: a beach of 1:``slope`` against the right-hand wall, from the bed to
     `SLOPE_RISE` above it, or lower where its toe would come closer than WIDTH/4 to the
     left wall (a solid triangle, its face off the lattice's axes), its walls built as
-    ``sloped_faces`` says (the scene's ``walls.sloped_faces``)."""
+    ``sloped_faces`` says (the scene's ``walls.sloped_faces``); ``free_surface``: the
+    scene's `free_surface` section (its defaults when None)."""
     t = thickness * dx
     x0 = z0 = offset * dx
     x1, top = x0 + WIDTH, z0 + WALL_HEIGHT
@@ -50,6 +51,7 @@ def still_tank(dx, thickness, depth, offset=0.0, duration=10.0, u_shape=False, s
         "fluid_regions": [{"box": [x0, z0, x1, z0 + depth]}],
         "solids": solids,
         "walls": {"sloped_faces": sloped_faces},
+        "free_surface": free_surface or {},
     })
 
 

@@ -77,11 +77,14 @@ def test_the_porous_armour_overtops_less_than_the_sloping_wall(runs):
 def test_the_wall_guard_concerns_few_particles(runs):
     """The no-penetration guard is a safety net: the pressure keeps the fluid off the
     walls, so the guard corrects few particles. The target is at most 200 particles in a
-    13-s run of each design; over these 8 s, pro rata, 123. (Measured 2026-12-18: porous
-    32, vertical 46, sloping 89 particles, in 1,145, 1,760 and 2,757 corrections; over 13 s
-    the sloping design's guard reached 169 particles, the vertical's 95.)"""
+    13-s run of each design; over these 8 s, pro rata, 123. (Measured 2026-12-23, with
+    the wall collisions the designs declare: porous 19, vertical 39, sloping 27 particles,
+    in 268, 283 and 53 corrections; 2026-12-18, before them: 32, 46 and 89 particles in
+    1,145, 1,760 and 2,757 corrections.)"""
     for name, (_, sim, _) in runs.items():
         meta = sim.metadata()
+        print(f"{name}: the guard concerned {meta['wall_guard_particles']} particles in "
+              f"{meta['wall_guard_corrections']} corrections")
         assert meta["wall_guard_particles"] <= 200 * 8.0 / 13.0, (name, meta)
         # one correction is one particle put back in one step
         assert meta["wall_guard_particles"] <= meta["wall_guard_corrections"], (name, meta)

@@ -189,13 +189,15 @@ D, DX, PERIOD, FLUME = 0.05, 0.005, 0.7, 1.0
 GAUGE_X = 0.25
 
 
-def flume(height, duration, xmin=-0.1, stroke=None, collision_distance=0.0):
+def flume(height, duration, xmin=-0.1, stroke=None, collision_distance=0.0,
+          wall_collision_distance=0.0):
     t = 3 * DX
     paddle = {"x": 0.0, "height": height, "period": PERIOD, "depth": D, "ramp_periods": 1}
     if stroke is not None:
         paddle["stroke"] = stroke
     return {
-        "free_surface": {"collision_distance": collision_distance},
+        "free_surface": {"collision_distance": collision_distance,
+                         "wall_collision_distance": wall_collision_distance},
         "name": "short_flume", "dx": DX, "duration": duration, "output_interval": 0.05,
         "gauge_interval": 0.01,
         "domain": {"xmin": xmin, "xmax": FLUME + t, "zmin": -t, "zmax": 6 * D},
@@ -243,12 +245,13 @@ def test_steep_wave_near_breaking_is_stable_and_keeps_its_height():
     """H/d = 0.6 (H = 0.03 m, 77 % of Miche's limit 0.142 L tanh kd = 0.039 m).
 
     The paddle is of second order (the default at this Ursell number), and the scene
-    declares the collisions of surface particles (`free_surface.collision_distance`):
+    declares the collisions of surface particles with each other and with the walls, as
+    the designs do (`free_surface.collision_distance`, `.wall_collision_distance`):
     without them the steep crest threw one particle at 3.25 m/s against the bound's
     2.84 m/s (with the first-order paddle, 1.09 m/s without them; second order with them,
     1.07 m/s)."""
     H = 0.6 * D
-    sim, n0, rec, snaps = wave_run(H, collision_distance=0.5)
+    sim, n0, rec, snaps = wave_run(H, collision_distance=0.5, wall_collision_distance=0.5)
     assert sim.scene.data["paddle"]["order"] == 2
     assert sim.particles.n_fluid == n0 and not sim.left_domain
     height, eta = first_harmonic_height(rec)
@@ -353,14 +356,16 @@ def test_dam_break_into_a_porous_zone_with_cd_100(tank_scene):
     L = 0.01 m), to T = 6 (t = 0.86 s).
     Inside, where the drag balances the head gradient i, Forchheimer's flow at the
     quadratic limit moves at |u| = √(g i / k): the speed the implicit drag must give.
-    The scene declares the collisions of surface particles, as the designs do: without
+    The scene declares the collisions of surface particles (with each other and with the
+    walls), as the designs do: without
     them the surface particles the drag has stopped drift together, and one sample of the
     zone's mean speed fell to 0.72 of Forchheimer's (0.93-1.15 with them)."""
     a, dx, cd = 0.2, 0.01, 100.0
     zone = [[0.4, 0.0], [0.6, 0.0], [0.6, 0.4], [0.4, 0.4]]
     d = dam_break(tank_scene, a, dx, T=6.0, porous=[{"polygon": zone,
                                                      "drag_coefficient": cd}],
-                  free_surface={"collision_distance": 0.5})
+                  free_surface={"collision_distance": 0.5,
+                                "wall_collision_distance": 0.5})
     sim = Simulation(scene_mod.from_dict(d), progress=False)
     n0 = sim.particles.n_fluid
     flow = ZoneFlow(0.4 + 2 * dx, 0.6 - 2 * dx, sim.scene.rho0)  # 2 dx inside its faces

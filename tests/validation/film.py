@@ -9,9 +9,9 @@ for 1 s. Printed per case: the lowest row's height above the face (dx) after the
 and at the end, the guard's corrections (particle-steps) and the fastest particle at the
 end (m/s).
 
-    python -m tests.validation.film [dx]
+    python -m tests.validation.film [dx [wall_collision_distance]]
 
-(dx default 0.02 m.) The numbers: docs/validation.md, the wall guard in the designs'
+(dx default 0.02 m; the scene's `free_surface.wall_collision_distance`, in dx, default 0.) The numbers: docs/validation.md, the wall guard in the designs'
 flume.
 """
 
@@ -43,10 +43,12 @@ class LowestRow:
         pass
 
 
-def land(dx, rows, height, speed, duration=1.0):
-    """Run one case; returns (the height at the third of the 20 snapshots, a tenth of
+def land(dx, rows, height, speed, duration=1.0, wall_collision=0.0):
+    """Run one case, with ``wall_collision`` as the scene's
+    `free_surface.wall_collision_distance` (dx); returns (the height at the third of the 20 snapshots, a tenth of
     ``duration`` in, the height at the end, guard corrections, fastest speed at the end)."""
-    sim = Simulation(still_tank(dx, 3.0, rows * dx, 0.0, duration=duration),
+    sim = Simulation(still_tank(dx, 3.0, rows * dx, 0.0, duration=duration,
+                                free_surface={"wall_collision_distance": wall_collision}),
                      progress=False)
     P = sim.particles
     f = P.kind == FLUID
@@ -63,11 +65,14 @@ def land(dx, rows, height, speed, duration=1.0):
 
 def main(argv):
     dx = float(argv[1]) if len(argv) > 1 else 0.02
-    print(f"dx = {dx} m, 1 s; heights of the lowest row above the bed's face, in dx")
+    wall_collision = float(argv[2]) if len(argv) > 2 else 0.0
+    print(f"dx = {dx} m, 1 s, free_surface.wall_collision_distance {wall_collision}; "
+          "heights of the lowest row above the bed's face, in dx")
     print("| rows | start (dx) | falling at (m/s) | at 0.1 s | at 1 s | guard | fastest at 1 s (m/s) |")
     print("|---:|---:|---:|---:|---:|---:|---:|")
     for rows, height, speed in CASES:
-        after, end, guard, fastest = land(dx, rows, height, speed)
+        after, end, guard, fastest = land(dx, rows, height, speed,
+                                          wall_collision=wall_collision)
         print(f"| {rows} | {height} | {speed} | {after:.3f} | {end:.3f} | {guard} | "
               f"{fastest:.2g} |", flush=True)
 

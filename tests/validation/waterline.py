@@ -10,9 +10,10 @@ time a particle left, how many particle-steps and distinct particles were detach
 fastest fluid particle over the run against the wave's orbital speed aω, and the no-
 penetration guard's corrections.
 
-    python -m tests.validation.waterline [dx] [periods] [amplitude]
+    python -m tests.validation.waterline [dx] [periods] [amplitude] [designs]
 
-(defaults 0.02 m, 8 periods, 0.01 m). Under a minute at dx = 0.02 and 0.01 m alike (one
+(defaults 0.02 m, 8 periods, 0.01 m; ``designs``: with the collisions of surface particles,
+with each other and with the walls, that the designs declare, `DESIGNS_FREE_SURFACE`). Under a minute at dx = 0.02 and 0.01 m alike (one
 thread, numba's cache warm). The numbers: docs/validation.md, standing wave.
 """
 
@@ -26,10 +27,13 @@ from tests.physics.test_standing_wave import standing_wave_simulation
 
 DETACHED = 1.5  # nearest fluid neighbour farther than this many spacings: off the surface
 WALL_STRIP = 3.0  # spacings from a wall's face
+# the designs' free_surface section (config/designs/*.yaml)
+DESIGNS_FREE_SURFACE = {"collision_distance": 0.5, "wall_collision_distance": 0.5}
 
 
-def run(dx, periods, amplitude):
-    sim, k, peak = standing_wave_simulation(dx=dx, periods=periods, amplitude=amplitude)
+def run(dx, periods, amplitude, free_surface=None):
+    sim, k, peak = standing_wave_simulation(dx=dx, periods=periods, amplitude=amplitude,
+                                            free_surface=free_surface or {})
     length = 2 * np.pi / k
     step = sim.stepper.step
     found = {"first": np.nan, "first_wall": np.nan, "steps": 0, "steps_wall": 0,
@@ -62,10 +66,11 @@ def run(dx, periods, amplitude):
     return sim, peak, found
 
 
-def main(dx=0.02, periods=8, amplitude=0.01):
-    sim, peak, r = run(dx, periods, amplitude)
+def main(dx=0.02, periods=8, amplitude=0.01, collisions=None):
+    free_surface = DESIGNS_FREE_SURFACE if collisions == "designs" else None
+    sim, peak, r = run(dx, periods, amplitude, free_surface)
     print(f"standing wave, dx = {dx} m, {periods} periods, a = {amplitude} m "
-          f"(aω = {peak:.4f} m/s), {sim.n_steps} steps")
+          f"(aω = {peak:.4f} m/s), {sim.n_steps} steps, free_surface {free_surface or {}}")
     print(f"  anywhere: first left at t = {r['first']:.3f} s, {r['steps']} particle-steps, "
           f"{len(r['ids'])} particles")
     print(f"  within {WALL_STRIP:g} dx of a wall: first left at t = {r['first_wall']:.3f} s, "
@@ -75,4 +80,5 @@ def main(dx=0.02, periods=8, amplitude=0.01):
 
 
 if __name__ == "__main__":
-    main(*(float(a) if i != 1 else int(a) for i, a in enumerate(sys.argv[1:])))
+    main(*(a if i == 3 else float(a) if i != 1 else int(a)
+           for i, a in enumerate(sys.argv[1:])))
