@@ -10,10 +10,11 @@ time a particle left, how many particle-steps and distinct particles were detach
 fastest fluid particle over the run against the wave's orbital speed aω, and the no-
 penetration guard's corrections.
 
-    python -m tests.validation.waterline [dx] [periods] [amplitude] [designs]
+    python -m tests.validation.waterline [dx] [periods] [amplitude] [designs | pairs]
 
 (defaults 0.02 m, 8 periods, 0.01 m; ``designs``: with the collisions of surface particles,
-with each other and with the walls, that the designs declare, `DESIGNS_FREE_SURFACE`). Under a minute at dx = 0.02 and 0.01 m alike (one
+with each other and with the walls, that the designs declare, `DESIGNS_FREE_SURFACE`;
+``pairs``: with those between surface particles only). Under a minute at dx = 0.02 and 0.01 m alike (one
 thread, numba's cache warm). The numbers: docs/validation.md, standing wave.
 """
 
@@ -67,7 +68,8 @@ def run(dx, periods, amplitude, free_surface=None):
 
 
 def main(dx=0.02, periods=8, amplitude=0.01, collisions=None):
-    free_surface = DESIGNS_FREE_SURFACE if collisions == "designs" else None
+    free_surface = {"designs": DESIGNS_FREE_SURFACE,
+                    "pairs": {"collision_distance": 0.5}}.get(collisions)
     sim, peak, r = run(dx, periods, amplitude, free_surface)
     print(f"standing wave, dx = {dx} m, {periods} periods, a = {amplitude} m "
           f"(aω = {peak:.4f} m/s), {sim.n_steps} steps, free_surface {free_surface or {}}")
