@@ -118,3 +118,33 @@ def test_a_face_that_advances_carries_a_surface_particle_at_rest_with_it():
             np.array([0.0, 0.0]), np.array([0.0, u_wall]), np.zeros(2), start, index,
             0.5 * DX, DX)
         assert du[0] == pytest.approx(expected, abs=1e-12) and dw[0] == 0.0
+
+
+def test_a_row_flowing_past_a_convex_corner_is_left_alone():
+    """A crest's seaward edge: the corner's wall particle at the origin has the diagonal
+    normal (−1, 1)/√2. Surface particles flowing landward over it at 1 m/s, in the first
+    row above the crest (a spacing above the wall particles) or 0.03 dx lower, are not
+    turned: they do not face the corner particle within half a spacing, or are farther
+    than a spacing from it (the plane through it, which the term used first, reached
+    0.21 dx into that row and turned it upwards). Lower still the diagonal normal does
+    act, in a window that widens as the row sinks: at 0.1 dx below the row, for
+    −0.44 dx < x < −0.19 dx. One that comes down onto the edge along the diagonal is
+    stopped."""
+    n = np.array([-1.0, 1.0]) / np.sqrt(2.0)
+    for height in (1.0, 0.97):
+        for xa in np.linspace(-1.0, 1.0, 41) * DX:
+            x, z = np.array([xa, 0.0]), np.array([height * DX, 0.0])
+            start, index = pairs(x, z)
+            du, dw = collision.collide_walls(
+                x, z, np.array([1.0, 0.0]), np.zeros(2), np.array([True, False]),
+                np.array([True, False]), np.array([False, True]), np.array([0.0, n[0]]),
+                np.array([0.0, n[1]]), np.zeros(2), np.zeros(2), start, index, 0.5 * DX, DX)
+            assert du[0] == 0.0 and dw[0] == 0.0, (height, xa / DX)
+    x, z = np.array([0.6 * DX * n[0], 0.0]), np.array([0.6 * DX * n[1], 0.0])
+    start, index = pairs(x, z)
+    u0 = -n  # straight at the edge
+    du, dw = collision.collide_walls(
+        x, z, np.array([u0[0], 0.0]), np.array([u0[1], 0.0]), np.array([True, False]),
+        np.array([True, False]), np.array([False, True]), np.array([0.0, n[0]]),
+        np.array([0.0, n[1]]), np.zeros(2), np.zeros(2), start, index, 0.5 * DX, DX)
+    np.testing.assert_allclose(u0 + [du[0], dw[0]], [0.0, 0.0], atol=1e-12)

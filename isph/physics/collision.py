@@ -23,20 +23,26 @@ touched: the term does nothing to a well-spaced flow. Interior pairs are left to
 pressure, which keeps them apart.
 
 The same collision with a solid (`collide_walls`, `free_surface.wall_collision_distance`):
-a surface particle a closer than δ_w to the face of a front wall particle b (the face lies
-half a spacing in front of b, along b's outward normal n_b) and approaching it loses its
-normal velocity relative to the wall,
+a surface particle a closer than dx/2 + δ_w to a front wall particle b (b lies half a
+spacing behind the solid's face, so with δ_w = dx/2 this is closer than the lattice
+spacing, the first fluid row's distance), in front of b and facing it (within dx/2 of
+its normal sideways), and approaching the face, loses its velocity along b's outward
+normal n_b relative to the wall,
 
-    Δu_a = −((u_a − u_b)·n_b) n_b   for (r_a − r_b)·n_b − dx/2 < δ_w and (u_a − u_b)·n_b < 0,
+    Δu_a = −((u_a − u_b)·n_b) n_b   for r_ab < dx/2 + δ_w, d = (r_a − r_b)·n_b > 0,
+                                     r_ab² − d² ≤ (dx/2)² and (u_a − u_b)·n_b < 0,
 
 the wall taking the whole change (restitution 0 against a body that does not move for it;
-u_b is the paddle's velocity where b is the paddle's). Water landing on a wall with its
-surface at P = 0 is otherwise stopped by the wall's solved pressure only after about
-2.5 steps, w × 5 ms at Δt = 2 ms: at dx = 0.01 m a film landing at 1 m/s sank onto the
-face, where the no-penetration guard caught it (docs/validation.md, the crest's film).
-With δ_w = dx/2, the first fluid row's spacing from the face, a landing is stopped in the
-step in which its prediction enters that half spacing. A particle resting or moving along
-the wall, or leaving it, is not touched, and neither is the fluid below the surface.
+u_b is the paddle's velocity where b is the paddle's). The distance is to the particle,
+not to the plane through it, and only a particle that faces b counts: a convex corner's
+particle has a diagonal normal, and its plane would reach into the first row that flows
+past the edge (over a caisson's crest) and turn that flow upwards; a row at the lattice
+spacing from the walls is never closer than dx to a particle it faces. Water landing on a wall with its surface at P = 0 is
+otherwise stopped by the wall's solved pressure only after about 2.5 steps, w × 5 ms at
+Δt = 2 ms: at dx = 0.01 m a film landing at 1 m/s sank onto the face, where the
+no-penetration guard caught it (docs/validation.md, the crest's film). A particle resting
+on the wall, moving along it or leaving it is not touched, and neither is the fluid
+below the surface.
 """
 
 import math
@@ -93,6 +99,8 @@ def _collide_walls(x, z, u, w, fluid, surface, front, nx, nz, u_wall, w_wall, st
     n = x.shape[0]
     du = np.zeros(n)
     dw = np.zeros(n)
+    r2_max = reach * reach
+    side2 = side * side * (1.0 + 1e-9)
     for a in prange(n):
         if not (fluid[a] and surface[a]):
             continue
@@ -102,14 +110,13 @@ def _collide_walls(x, z, u, w, fluid, surface, front, nx, nz, u_wall, w_wall, st
             b = index[k]
             if not front[b]:
                 continue
-            d = (x[a] - x[b]) * nx[b] + (z[a] - z[b]) * nz[b]
-            # the face the particle is at, and within a spacing of b sideways (the
-            # guard's own tests, `boundaries.no_penetration`)
-            if d >= reach or d < -2.0 * side:
-                continue
-            tx = (x[a] - x[b]) - d * nx[b]
-            tz = (z[a] - z[b]) - d * nz[b]
-            if tx * tx + tz * tz > 4.0 * side * side:
+            rx = x[a] - x[b]
+            rz = z[a] - z[b]
+            r2 = rx * rx + rz * rz
+            d = rx * nx[b] + rz * nz[b]
+            # closer than the reach, in front of b, and facing b: within half a spacing
+            # of its normal sideways (every point of a face is, of one of its particles)
+            if r2 >= r2_max or d <= 0.0 or r2 - d * d > side2:
                 continue
             vn = (ua - u_wall[b]) * nx[b] + (wa - w_wall[b]) * nz[b]
             if vn < 0.0:
@@ -123,11 +130,11 @@ def _collide_walls(x, z, u, w, fluid, surface, front, nx, nz, u_wall, w_wall, st
 def collide_walls(x, z, u, w, fluid, surface, front, nx, nz, u_wall, w_wall, start, index,
                   distance, dx):
     """Velocity changes (Δu, Δw) in m/s that stop surface particles approaching a solid
-    face within ``distance`` (m) of it (module docstring). (x, z): positions (m) at which
-    the neighbour list (start, index) was built; (u, w): velocities (m/s); ``front``: the
-    wall particles that face the fluid, with outward normals (nx, nz) and velocities
-    (u_wall, w_wall) in m/s; ``dx``: the particle spacing (m), the face lying dx/2 in
-    front of each front particle."""
+    within ``distance`` (m) of its face, that is closer than dx/2 + ``distance`` to a
+    front wall particle (module docstring). (x, z): positions (m) at which the neighbour
+    list (start, index) was built; (u, w): velocities (m/s); ``front``: the wall particles
+    that face the fluid, with outward normals (nx, nz) and velocities (u_wall, w_wall) in
+    m/s; ``dx``: the particle spacing (m)."""
     f64 = np.float64
     return _collide_walls(np.ascontiguousarray(x, dtype=f64), np.ascontiguousarray(z, dtype=f64),
                           np.ascontiguousarray(u, dtype=f64), np.ascontiguousarray(w, dtype=f64),
