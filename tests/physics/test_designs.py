@@ -78,8 +78,8 @@ def test_the_wall_guard_concerns_few_particles(runs):
     """The no-penetration guard is a safety net: the pressure keeps the fluid off the
     walls, so the guard corrects few particles. The target is at most 200 particles in a
     13-s run of each design; over these 8 s, pro rata, 123. (Measured 2026-12-23, with
-    the wall collisions the designs declare: porous 19, vertical 39, sloping 27 particles,
-    in 268, 283 and 53 corrections; 2026-12-18, before them: 32, 46 and 89 particles in
+    the wall collisions the designs declare: porous 26, vertical 30, sloping 30 particles,
+    in 254, 318 and 222 corrections; 2026-12-18, before them: 32, 46 and 89 particles in
     1,145, 1,760 and 2,757 corrections.)"""
     for name, (_, sim, _) in runs.items():
         meta = sim.metadata()
