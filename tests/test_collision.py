@@ -102,7 +102,11 @@ def test_resting_leaving_distant_and_interior_particles_by_a_face_are_left_alone
     assert wall_case(0.0, 0.8 * DX, 0.4, 0.0) == (0.0, 0.0)      # sliding along it
     assert wall_case(0.0, 1.05 * DX, 0.0, -1.0) == (0.0, 0.0)    # beyond half a spacing
     assert wall_case(0.0, 0.8 * DX, 0.0, -1.0, surface=False) == (0.0, 0.0)  # interior
-    assert wall_case(1.2 * DX, 0.8 * DX, 0.0, -1.0) == (0.0, 0.0)  # beside the wall particle
+    assert wall_case(1.2 * DX, 0.8 * DX, 0.0, -1.0) == (0.0, 0.0)  # farther than the reach
+    # within the reach (0.92 dx) but 0.6 dx sideways: it faces another wall particle
+    assert wall_case(0.6 * DX, 0.7 * DX, 0.0, -1.0) == (0.0, 0.0)
+    # behind the wall particle (through a thin wall's far side): not this face's
+    assert wall_case(0.0, -0.8 * DX, 0.0, -1.0) == (0.0, 0.0)
 
 
 

@@ -248,8 +248,8 @@ def test_steep_wave_near_breaking_is_stable_and_keeps_its_height():
     declares the collisions of surface particles with each other and with the walls, as
     the designs do (`free_surface.collision_distance`, `.wall_collision_distance`):
     without them the steep crest threw one particle at 3.25 m/s against the bound's
-    2.84 m/s (with the first-order paddle, 1.09 m/s without them; second order with them,
-    1.07 m/s)."""
+    2.84 m/s (with the first-order paddle, 1.09 m/s without them; second order with the
+    pair collisions alone, 1.07 m/s; with the walls' as well, 0.98 m/s)."""
     H = 0.6 * D
     sim, n0, rec, snaps = wave_run(H, collision_distance=0.5, wall_collision_distance=0.5)
     assert sim.scene.data["paddle"]["order"] == 2
@@ -359,7 +359,8 @@ def test_dam_break_into_a_porous_zone_with_cd_100(tank_scene):
     The scene declares the collisions of surface particles (with each other and with the
     walls), as the designs do: without
     them the surface particles the drag has stopped drift together, and one sample of the
-    zone's mean speed fell to 0.72 of Forchheimer's (0.93-1.15 with them)."""
+    zone's mean speed fell to 0.72 of Forchheimer's (0.93-1.15 with the pair collisions,
+    0.84-1.21 with the walls' as well)."""
     a, dx, cd = 0.2, 0.01, 100.0
     zone = [[0.4, 0.0], [0.6, 0.0], [0.6, 0.4], [0.4, 0.4]]
     d = dam_break(tank_scene, a, dx, T=6.0, porous=[{"polygon": zone,
