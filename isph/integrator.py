@@ -83,8 +83,8 @@ class ProjectionStep:
     pressure projection and the centred position update always; laminar viscosity when
     ν > 0; SPS turbulence when `physics.turbulence` is `sps`; porous drag when the scene
     has `porous` zones; shifting when enabled; the collisions of surface particles with
-    each other and with walls when `free_surface` gives their distances. A term that is off costs nothing: its
-    kernels are never called. Each optional term has its own timer.
+    each other and with walls when `free_surface` gives their distances. A term that is
+    off costs nothing: its kernels are never called. Each optional term has its own timer.
     """
 
     def __init__(self, scene, particles):
@@ -327,6 +327,11 @@ class ProjectionStep:
                                                  gax, gaz, 0.1, dry, gx, gz)
         u_new = np.where(fluid, us - dt * gx, P.u)
         w_new = np.where(fluid, ws - dt * gz, P.w)
+        if moving is not None:
+            # the paddle ends the step at its new speed; for every wall particle (u_new,
+            # w_new) is then the wall's velocity, which the wall collisions and the
+            # guard read
+            u_new[mover] = u_mover
         if self.collision_distance > 0.0:
             # surface particles that the zero pressure cannot keep apart
             du, dw = collision.collide(xs, zs, u_new, w_new, fluid, free, start, index,
@@ -335,17 +340,12 @@ class ProjectionStep:
             w_new += dw
         if self.wall_collision_distance > 0.0:
             # surface particles landing on a solid face, which the wall's pressure stops
-            # only after a few steps; walls move with the velocity they end the step with
-            # (timed as its own term)
+            # only after a few steps (timed as its own term)
             T.add("correction", time.perf_counter() - t0)
             t0 = time.perf_counter()
-            u_wall = np.where(fluid, 0.0, P.u)
-            if moving is not None:
-                u_wall[mover] = u_mover
             du, dw = collision.collide_walls(xs, zs, u_new, w_new, fluid, free, P.ppe_wall,
-                                             P.nx, P.nz, u_wall, np.where(fluid, 0.0, P.w),
-                                             start, index, self.wall_collision_distance,
-                                             self.dx)
+                                             P.nx, P.nz, u_new, w_new, start, index,
+                                             self.wall_collision_distance, self.dx)
             u_new += du
             w_new += dw
             T.add("wall_collisions", time.perf_counter() - t0)
@@ -354,7 +354,6 @@ class ProjectionStep:
         z_new = P.z + 0.5 * dt * (P.w + w_new)
         if moving is not None:
             x_new[mover] = xs[mover]
-            u_new[mover] = u_mover
         self.a_max = largest_acceleration(u_new, w_new, P.u, P.w, fluid, dt)
         T.add("correction", time.perf_counter() - t0)
 

@@ -62,19 +62,24 @@ def test_parting_distant_and_interior_pairs_are_left_alone():
     np.testing.assert_allclose(approaching + du, [0.0, 0.0], atol=1e-12)
 
 
-def wall_case(xa, za, ua, wa, surface=True):
-    """One fluid particle a and one front wall particle b at the origin whose face (z =
-    dx/2) faces up: the changes to a's velocity by `collision.collide_walls` with
-    δ_w = dx/2."""
-    x, z = np.array([xa, 0.0]), np.array([za, 0.0])
+def wall_pair(ra, ua, n, u_wall=(0.0, 0.0), surface=True):
+    """One fluid particle a at ``ra`` (m) moving at ``ua`` (m/s) and one front wall
+    particle b at the origin with outward normal ``n``, moving at ``u_wall``: the change
+    to a's velocity (Δu, Δw) by `collision.collide_walls` with δ_w = dx/2."""
+    x, z = np.array([ra[0], 0.0]), np.array([ra[1], 0.0])
     start, index = pairs(x, z)
     du, dw = collision.collide_walls(
-        x, z, np.array([ua, 0.0]), np.array([wa, 0.0]), np.array([True, False]),
-        np.array([surface, False]), np.array([False, True]), np.array([0.0, 0.0]),
-        np.array([0.0, 1.0]), np.zeros(2), np.zeros(2), start, index,
-        0.5 * DX, DX)
+        x, z, np.array([ua[0], u_wall[0]]), np.array([ua[1], u_wall[1]]),
+        np.array([True, False]), np.array([surface, False]), np.array([False, True]),
+        np.array([0.0, n[0]]), np.array([0.0, n[1]]), np.array([0.0, u_wall[0]]),
+        np.array([0.0, u_wall[1]]), start, index, 0.5 * DX, DX)
     assert du[1] == 0.0 and dw[1] == 0.0  # the wall is not moved
     return du[0], dw[0]
+
+
+def wall_case(xa, za, ua, wa, surface=True):
+    """`wall_pair` with b's face (z = dx/2) facing up and b at rest."""
+    return wall_pair((xa, za), (ua, wa), (0.0, 1.0), surface=surface)
 
 
 def test_a_surface_particle_landing_within_half_a_spacing_of_a_face_stops_approaching_it():
@@ -82,16 +87,10 @@ def test_a_surface_particle_landing_within_half_a_spacing_of_a_face_stops_approa
     du, dw = wall_case(0.2 * DX, 0.8 * DX, 0.4, -1.0)
     assert dw == pytest.approx(1.0, abs=1e-12) and du == 0.0
     # on a face that slopes, only the part along its normal: n = (−0.6, 0.8)
-    x, z = np.zeros(2), np.zeros(2)
     n = np.array([-0.6, 0.8])
-    x[0], z[0] = 0.8 * DX * n  # 0.3 dx in front of the face
-    start, index = pairs(x, z)
     u0 = np.array([0.5, -1.0])
-    du, dw = collision.collide_walls(
-        x, z, np.array([u0[0], 0.0]), np.array([u0[1], 0.0]), np.array([True, False]),
-        np.array([True, False]), np.array([False, True]), np.array([0.0, n[0]]),
-        np.array([0.0, n[1]]), np.zeros(2), np.zeros(2), start, index, 0.5 * DX, DX)
-    u1 = u0 + np.array([du[0], dw[0]])
+    du, dw = wall_pair(0.8 * DX * n, u0, n)  # 0.3 dx in front of the face
+    u1 = u0 + np.array([du, dw])
     assert u1 @ n == pytest.approx(0.0, abs=1e-12)
     t = np.array([0.8, 0.6])
     assert u1 @ t == pytest.approx(u0 @ t, abs=1e-12)
@@ -109,19 +108,12 @@ def test_resting_leaving_distant_and_interior_particles_by_a_face_are_left_alone
     assert wall_case(0.0, -0.8 * DX, 0.0, -1.0) == (0.0, 0.0)
 
 
-
 def test_a_face_that_advances_carries_a_surface_particle_at_rest_with_it():
     """The paddle's face (normal +x) moving at 0.3 m/s into a particle at rest 0.3 dx in
     front of it: the particle takes the face's speed; a face moving away leaves it."""
-    x, z = np.array([0.8 * DX, 0.0]), np.array([0.0, 0.0])
-    start, index = pairs(x, z)
     for u_wall, expected in ((0.3, 0.3), (-0.3, 0.0)):
-        du, dw = collision.collide_walls(
-            x, z, np.array([0.0, u_wall]), np.zeros(2), np.array([True, False]),
-            np.array([True, False]), np.array([False, True]), np.array([0.0, 1.0]),
-            np.array([0.0, 0.0]), np.array([0.0, u_wall]), np.zeros(2), start, index,
-            0.5 * DX, DX)
-        assert du[0] == pytest.approx(expected, abs=1e-12) and dw[0] == 0.0
+        du, dw = wall_pair((0.8 * DX, 0.0), (0.0, 0.0), (1.0, 0.0), u_wall=(u_wall, 0.0))
+        assert du == pytest.approx(expected, abs=1e-12) and dw == 0.0
 
 
 def test_a_row_flowing_past_a_convex_corner_is_left_alone():
@@ -137,18 +129,8 @@ def test_a_row_flowing_past_a_convex_corner_is_left_alone():
     n = np.array([-1.0, 1.0]) / np.sqrt(2.0)
     for height in (1.0, 0.97):
         for xa in np.linspace(-1.0, 1.0, 41) * DX:
-            x, z = np.array([xa, 0.0]), np.array([height * DX, 0.0])
-            start, index = pairs(x, z)
-            du, dw = collision.collide_walls(
-                x, z, np.array([1.0, 0.0]), np.zeros(2), np.array([True, False]),
-                np.array([True, False]), np.array([False, True]), np.array([0.0, n[0]]),
-                np.array([0.0, n[1]]), np.zeros(2), np.zeros(2), start, index, 0.5 * DX, DX)
-            assert du[0] == 0.0 and dw[0] == 0.0, (height, xa / DX)
-    x, z = np.array([0.6 * DX * n[0], 0.0]), np.array([0.6 * DX * n[1], 0.0])
-    start, index = pairs(x, z)
+            du, dw = wall_pair((xa, height * DX), (1.0, 0.0), n)
+            assert du == 0.0 and dw == 0.0, (height, xa / DX)
     u0 = -n  # straight at the edge
-    du, dw = collision.collide_walls(
-        x, z, np.array([u0[0], 0.0]), np.array([u0[1], 0.0]), np.array([True, False]),
-        np.array([True, False]), np.array([False, True]), np.array([0.0, n[0]]),
-        np.array([0.0, n[1]]), np.zeros(2), np.zeros(2), start, index, 0.5 * DX, DX)
-    np.testing.assert_allclose(u0 + [du[0], dw[0]], [0.0, 0.0], atol=1e-12)
+    du, dw = wall_pair(0.6 * DX * n, u0, n)
+    np.testing.assert_allclose(u0 + [du, dw], [0.0, 0.0], atol=1e-12)

@@ -37,16 +37,16 @@ u_b is the paddle's velocity where b is the paddle's). The distance is to the pa
 not to the plane through it, and only a particle that faces b counts: a convex corner's
 particle has a diagonal normal, and its plane would reach into the first row that flows
 past the edge (over a caisson's crest) and turn that flow upwards; a row at the lattice
-spacing from the walls is never closer than dx to a particle it faces. Water landing on a wall with its surface at P = 0 is
-otherwise stopped by the wall's solved pressure only after about 2.5 steps, w × 5 ms at
-Δt = 2 ms: at dx = 0.01 m a film landing at 1 m/s sank onto the face, where the
-no-penetration guard caught it (docs/validation.md, the crest's film). A particle moving
-along the wall or leaving it is not touched, one resting on it loses at most what the
-pressure leaves of the g Δt its prediction gains towards the face, and the fluid below
-the surface is not touched. The
-changes are applied one wall particle after another, in place: where two qualifying
-normals point against each other (a wedge sharper than a right angle, which no design
-has) the second can leave a small approach to the first.
+spacing from the walls is never closer than dx to a particle it faces. Water landing on
+a wall with its surface at P = 0 is otherwise stopped by the wall's solved pressure only
+after about 2.5 steps, w × 5 ms at Δt = 2 ms: at dx = 0.01 m a film landing at 1 m/s
+sank onto the face, where the no-penetration guard caught it (docs/validation.md, the
+crest's film). A particle moving along the wall or leaving it is not touched, one
+resting on it loses at most what the pressure leaves of the g Δt its prediction gains
+towards the face, and the fluid below the surface is not touched. The changes are
+applied one wall particle after another, in place: where two qualifying normals point
+against each other (a wedge sharper than a right angle, which no design has) the second
+can leave a small approach to the first.
 """
 
 import math

@@ -11,8 +11,8 @@ end (m/s).
 
     python -m tests.validation.film [dx [wall_collision_distance]]
 
-(dx default 0.02 m; the scene's `free_surface.wall_collision_distance`, in dx, default 0.) The numbers: docs/validation.md, the wall guard in the designs'
-flume.
+(dx default 0.02 m; the scene's `free_surface.wall_collision_distance`, in dx, default
+0.) The numbers: docs/validation.md, the wall guard in the designs' flume.
 """
 
 import sys
@@ -45,8 +45,9 @@ class LowestRow:
 
 def land(dx, rows, height, speed, duration=1.0, wall_collision=0.0):
     """Run one case, with ``wall_collision`` as the scene's
-    `free_surface.wall_collision_distance` (dx); returns (the height at the third of the 20 snapshots, a tenth of
-    ``duration`` in, the height at the end, guard corrections, fastest speed at the end)."""
+    `free_surface.wall_collision_distance` (dx); returns (the height at the third of the
+    20 snapshots, a tenth of ``duration`` in, the height at the end, guard corrections,
+    fastest speed at the end)."""
     sim = Simulation(still_tank(dx, 3.0, rows * dx, 0.0, duration=duration,
                                 free_surface={"wall_collision_distance": wall_collision}),
                      progress=False)

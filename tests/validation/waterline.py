@@ -13,23 +13,26 @@ penetration guard's corrections.
     python -m tests.validation.waterline [dx] [periods] [amplitude] [designs | pairs]
 
 (defaults 0.02 m, 8 periods, 0.01 m; ``designs``: with the collisions of surface particles,
-with each other and with the walls, that the designs declare, `DESIGNS_FREE_SURFACE`;
-``pairs``: with those between surface particles only). Under a minute at dx = 0.02 and 0.01 m alike (one
+with each other and with the walls, as the designs' files declare them; ``pairs``: with
+those between surface particles only). Under a minute at dx = 0.02 and 0.01 m alike (one
 thread, numba's cache warm). The numbers: docs/validation.md, standing wave.
 """
 
 import sys
 
 import numpy as np
+import yaml
 from scipy.spatial import cKDTree
 
 from isph.particles import FLUID
+from tests.physics.test_designs import DESIGN_DIR
 from tests.physics.test_standing_wave import standing_wave_simulation
 
 DETACHED = 1.5  # nearest fluid neighbour farther than this many spacings: off the surface
 WALL_STRIP = 3.0  # spacings from a wall's face
-# the designs' free_surface section (config/designs/*.yaml)
-DESIGNS_FREE_SURFACE = {"collision_distance": 0.5, "wall_collision_distance": 0.5}
+# the designs' free_surface section, as their files declare it (the same in all three)
+DESIGNS_FREE_SURFACE = yaml.safe_load(
+    (DESIGN_DIR / "vertical.yaml").read_text())["free_surface"]
 
 
 def run(dx, periods, amplitude, free_surface=None):
@@ -69,7 +72,8 @@ def run(dx, periods, amplitude, free_surface=None):
 
 def main(dx=0.02, periods=8, amplitude=0.01, collisions=None):
     free_surface = {"designs": DESIGNS_FREE_SURFACE,
-                    "pairs": {"collision_distance": 0.5}}.get(collisions)
+                    "pairs": {"collision_distance": DESIGNS_FREE_SURFACE["collision_distance"]}
+                    }.get(collisions)
     sim, peak, r = run(dx, periods, amplitude, free_surface)
     print(f"standing wave, dx = {dx} m, {periods} periods, a = {amplitude} m "
           f"(aω = {peak:.4f} m/s), {sim.n_steps} steps, free_surface {free_surface or {}}")
