@@ -4,8 +4,11 @@ is exactly the approach of close surface pairs, with momentum kept."""
 import numpy as np
 import pytest
 
+from isph import scene as scene_mod
 from isph.neighbours import find_neighbours
+from isph.particles import FLUID, PADDLE
 from isph.physics import collision
+from isph.simulation import Simulation
 
 DX = 0.02
 
@@ -134,3 +137,39 @@ def test_a_row_flowing_past_a_convex_corner_is_left_alone():
     u0 = -n  # straight at the edge
     du, dw = wall_pair(0.6 * DX * n, u0, n)
     np.testing.assert_allclose(u0 + [du, dw], [0.0, 0.0], atol=1e-12)
+
+
+def paddle_flume(wall_collision_distance):
+    """A 0.6-m flume, water 0.1 m deep, its paddle started at full speed (no ramp:
+    0.226 m/s landward at t = 0, the stroke of a 0.04-m, 1-s wave)."""
+    t = 3 * DX
+    return scene_mod.from_dict({
+        "name": "paddle_face", "dx": DX, "duration": 0.1, "output_interval": 0.1,
+        "domain": {"xmin": -0.2, "xmax": 0.6 + t, "zmin": -t, "zmax": 0.5},
+        "fluid_regions": [{"box": [0.0, 0.0, 0.6, 0.1]}],
+        "solids": [{"polygon": [[-0.2, -t], [0.6 + t, -t], [0.6 + t, 0.45], [0.6, 0.45],
+                                [0.6, 0.0], [-0.2, 0.0]]}],
+        "paddle": {"x": 0.0, "height": 0.04, "period": 1.0, "depth": 0.1,
+                   "ramp_periods": 0},
+        "free_surface": {"wall_collision_distance": wall_collision_distance}})
+
+
+def test_the_time_step_gives_the_paddles_speed_to_the_wall_collisions():
+    """One step of a flume whose paddle advances at 0.226 m/s, with a drop at rest in the
+    air 0.9 dx in front of the paddle's face (above the water, so that its pressure is
+    zero and only viscosity pulls it along): with the designs' δ_w = 0.5 the drop leaves
+    the step at the paddle's end-of-step speed, which the time step sets on the paddle's
+    particles before the collisions; without the term it gains a few per cent of it."""
+    speeds = {}
+    for delta_w in (0.0, 0.5):
+        sim = Simulation(paddle_flume(delta_w), progress=False)
+        P = sim.particles
+        face = P.x[P.kind == PADDLE].max()
+        i = np.flatnonzero(P.kind == FLUID)[0]
+        P.x[i], P.z[i], P.u[i], P.w[i] = face + 0.9 * DX, 0.25, 0.0, 0.0
+        sim.advance(sim.next_dt())
+        paddle = sim.particles.u[sim.particles.kind == PADDLE]
+        assert paddle.min() == paddle.max() > 0.2, paddle
+        speeds[delta_w] = sim.particles.u[i] / paddle[0]
+    assert speeds[0.5] == pytest.approx(1.0, abs=1e-9), speeds
+    assert 0.0 < speeds[0.0] < 0.1, speeds

@@ -14,8 +14,11 @@ theory, for waves small enough that it applies.
 
 Records (`record_statistics`): over the whole periods of a window of an η(t) record
 (m, s): the mean crest elevation, the mean trough elevation, the mean crest-to-trough
-height of single periods, the first-harmonic height 2|a(ω)|, the height of every period
-and the mean level (m, about the still-water level of the record).
+height of single periods, the crest-to-trough height of the mean period (the periods laid
+over each other and averaged sample by sample: a steady wave's shape is kept, what changes
+from period to period, the particles' noise at a gauge among it, is averaged out), the
+first-harmonic height 2|a(ω)|, the height of every period and the mean level (m, about the
+still-water level of the record).
 """
 
 import math
@@ -111,8 +114,10 @@ def record_statistics(t, eta, period, still_water_level=0.0):
     """What a gauge's η(t) (m; t uniformly spaced, s) over whole periods says about the
     wave: a dict with ``crest``, ``trough`` (mean over the periods, m above the still-water
     level), ``height`` (mean crest-to-trough of single periods, m), ``heights`` (per
-    period), ``first_harmonic`` (2|a(ω)|, m) and ``mean_level`` (m). NaN samples (no water
-    at the gauge) are left out of the extremes."""
+    period), ``mean_period_height`` (crest-to-trough of the mean period, m: sample j of
+    every period averaged, as `whole_periods` splits the record), ``first_harmonic``
+    (2|a(ω)|, m) and ``mean_level`` (m). NaN samples (no water at the gauge) are left out
+    of the extremes and the means."""
     t = np.asarray(t, float)
     eta = np.asarray(eta, float) - still_water_level
     periods = whole_periods(t, period)
@@ -122,11 +127,13 @@ def record_statistics(t, eta, period, still_water_level=0.0):
     troughs = np.array([np.nanmin(eta[i]) for i in periods])
     used = np.concatenate(periods)
     filled = np.where(np.isfinite(eta[used]), eta[used], np.nanmean(eta[used]))
+    mean_period = np.nanmean(np.stack([eta[i] for i in periods]), axis=0)
     return {
         "crest": float(crests.mean()),
         "trough": float(troughs.mean()),
         "height": float((crests - troughs).mean()),
         "heights": crests - troughs,
+        "mean_period_height": float(np.nanmax(mean_period) - np.nanmin(mean_period)),
         "first_harmonic": float(2 * abs(complex_amplitude(t[used], filled, period))),
         "mean_level": float(np.nanmean(eta[used])),
     }

@@ -45,6 +45,22 @@ def test_record_statistics_recover_the_wave():
     assert stats["first_harmonic"] == pytest.approx(ref.first_harmonic, rel=1e-3)
     assert stats["mean_level"] == pytest.approx(0.0, abs=1e-4)
     assert len(stats["heights"]) == 5
+    assert stats["mean_period_height"] == pytest.approx(H, abs=3e-4)
+
+
+def test_the_mean_periods_height_averages_out_a_gauges_noise():
+    """Fenton's wave read with independent noise of σ = 4 mm on every sample (a gauge
+    among particles, 200 samples a period): the single periods' crest-to-trough heights
+    take the noise's extremes and read high by more than 3 σ; the mean period's, its
+    samples averaged over the 8 periods (σ/√8), errs by less than half as much (a
+    quarter to two fifths of it over the first five seeds)."""
+    ref = waves.fenton(H, T, D)
+    t = np.arange(0.0, 8 * T, T / 200)
+    noise = np.random.default_rng(1).normal(0.0, 0.004, t.size)
+    stats = waves.record_statistics(t, gauge(ref, 0.3, t) + noise, T)
+    single, mean_period = stats["height"] - H, stats["mean_period_height"] - H
+    assert single > 0.012, single
+    assert abs(mean_period) < 0.5 * single, (mean_period, single)
 
 
 def test_wavelength_between_two_gauges():

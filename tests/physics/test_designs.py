@@ -26,6 +26,20 @@ from .recording import GaugeRecord
 
 DESIGN_DIR = Path(__file__).parents[2] / "config" / "designs"
 PADDLE_X = -2.6
+DESIGNS = ("porous", "vertical", "sloping")
+
+
+def designs_collisions():
+    """The collisions of surface particles, with each other and with the walls, as the
+    design files declare them (their ``free_surface`` distances; the three files must
+    agree, so that a validation run "as the designs" is one setting)."""
+    keys = ("collision_distance", "wall_collision_distance")
+    found = {name: {k: yaml.safe_load((DESIGN_DIR / f"{name}.yaml").read_text())
+                    ["free_surface"][k] for k in keys} for name in DESIGNS}
+    first = found[DESIGNS[0]]
+    if any(v != first for v in found.values()):
+        raise ValueError(f"the designs declare different collisions: {found}")
+    return dict(first)
 
 
 def shortened(name):
@@ -51,7 +65,7 @@ def overtopping_run(name):
 
 @pytest.fixture(scope="module")
 def runs():
-    return {name: overtopping_run(name) for name in ("porous", "vertical", "sloping")}
+    return {name: overtopping_run(name) for name in DESIGNS}
 
 
 @pytest.mark.slow

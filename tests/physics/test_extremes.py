@@ -19,6 +19,7 @@ from isph.particles import FLUID, WALL
 from isph.simulation import Simulation
 
 from .recording import GaugeRecord
+from .test_designs import designs_collisions
 
 G = 9.81
 
@@ -251,7 +252,7 @@ def test_steep_wave_near_breaking_is_stable_and_keeps_its_height():
     2.84 m/s (with the first-order paddle, 1.09 m/s without them; second order with the
     pair collisions alone, 1.07 m/s; with the walls' as well, 0.98 m/s)."""
     H = 0.6 * D
-    sim, n0, rec, snaps = wave_run(H, collision_distance=0.5, wall_collision_distance=0.5)
+    sim, n0, rec, snaps = wave_run(H, **designs_collisions())
     assert sim.scene.data["paddle"]["order"] == 2
     assert sim.particles.n_fluid == n0 and not sim.left_domain
     height, eta = first_harmonic_height(rec)
@@ -365,8 +366,7 @@ def test_dam_break_into_a_porous_zone_with_cd_100(tank_scene):
     zone = [[0.4, 0.0], [0.6, 0.0], [0.6, 0.4], [0.4, 0.4]]
     d = dam_break(tank_scene, a, dx, T=6.0, porous=[{"polygon": zone,
                                                      "drag_coefficient": cd}],
-                  free_surface={"collision_distance": 0.5,
-                                "wall_collision_distance": 0.5})
+                  free_surface=designs_collisions())
     sim = Simulation(scene_mod.from_dict(d), progress=False)
     n0 = sim.particles.n_fluid
     flow = ZoneFlow(0.4 + 2 * dx, 0.6 - 2 * dx, sim.scene.rho0)  # 2 dx inside its faces

@@ -6,16 +6,19 @@ spread over one beat length 2π/(k₂ − 2k) of the free second harmonic (k₂ 
 wavenumber at 2ω, k Fenton's). The window is the three periods from 7 s: the wave has reached the last gauge
 (its front travels at the group velocity, about 1.3 m/s), and the wave reflected at the
 far wall is not back at any gauge. Prints, per gauge, the
-crest-to-trough height H, the crest, the trough and the first-harmonic height, and
-Fenton's values, and the spread of H over the gauges, (max − min)/mean.
+crest-to-trough height H (the mean of single periods', and that of the mean period,
+whose samples are averaged over the three periods, so that the particles' noise at a
+gauge does not raise it), the crest, the trough and the first-harmonic height, and
+Fenton's values, and the spread over the gauges, (max − min)/mean, of both heights and
+of the first harmonic.
 
-    python -m tests.validation.paddle_beat ORDER [dx] [window_start_s]
+    python -m tests.validation.paddle_beat ORDER [dx] [window_start_s] [--save FILE.npz]
 
-(ORDER 1 or 2; dx default 0.02 m.)
+(ORDER 1 or 2; dx default 0.02 m; ``--save`` keeps the gauges' records, t and η.)
 """
 
+import argparse
 import math
-import sys
 
 import numpy as np
 
@@ -49,29 +52,46 @@ def flume(order, dx, gauges_x, duration):
         "gauges": [{"name": f"g{x:.2f}", "x": x} for x in gauges_x]})
 
 
-def main(order, dx=0.02, start=7.0):
+def spread(values):
+    """(max − min)/mean of a sequence of heights."""
+    values = np.asarray(values, float)
+    return float((values.max() - values.min()) / values.mean())
+
+
+def main(order, dx=0.02, start=7.0, save=None):
     ref = waves.fenton(H, T, D)
     lb = beat_length(ref)
     xs = [1.0 + i * lb / (N_GAUGES - 1) for i in range(N_GAUGES)]
     sim = Simulation(flume(order, dx, xs, start + 3 * T + 0.2), progress=False)
     rec = GaugeRecord()
     sim.run(rec)
+    if save:
+        np.savez(save, t=rec.t, eta=np.stack([rec.eta(i) for i in range(len(xs))]),
+                 x=np.array(xs), order=order, dx=dx)
     m = (rec.t >= start - 1e-9) & (rec.t < start + 3 * T - 1e-9)
     print(f"order {order}, dx {dx} m, beat length {lb:.2f} m, window {start}–"
           f"{start + 3 * T:.1f} s; Fenton: H {H:.4f}, crest {ref.crest:+.4f}, trough "
           f"{ref.trough:+.4f}, first harmonic {ref.first_harmonic:.4f} m")
-    heights = []
+    stats = []
     for i, x in enumerate(xs):
         s = waves.record_statistics(rec.t[m], rec.eta(i)[m], T, still_water_level=D)
-        heights.append(s["height"])
+        stats.append(s)
         print(f"  x = {x:5.2f} m: H {s['height']:.4f} ({s['height'] / H:.3f} of Fenton's), "
-              f"crest {s['crest']:+.4f}, trough {s['trough']:+.4f}, first harmonic "
-              f"{s['first_harmonic']:.4f} ({s['first_harmonic'] / ref.first_harmonic:.3f})")
-    heights = np.array(heights)
-    print(f"  spread of H over the gauges (max − min)/mean: "
-          f"{(heights.max() - heights.min()) / heights.mean():.3f}")
+              f"mean period's H {s['mean_period_height']:.4f} "
+              f"({s['mean_period_height'] / H:.3f}), crest {s['crest']:+.4f}, trough "
+              f"{s['trough']:+.4f}, first harmonic {s['first_harmonic']:.4f} "
+              f"({s['first_harmonic'] / ref.first_harmonic:.3f})")
+    for what, key in (("H", "height"), ("the mean period's H", "mean_period_height"),
+                      ("the first harmonic", "first_harmonic")):
+        print(f"  spread of {what} over the gauges (max − min)/mean: "
+              f"{spread([s[key] for s in stats]):.3f}")
 
 
 if __name__ == "__main__":
-    main(int(sys.argv[1]), float(sys.argv[2]) if len(sys.argv) > 2 else 0.02,
-         float(sys.argv[3]) if len(sys.argv) > 3 else 7.0)
+    cli = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    cli.add_argument("order", type=int, choices=(1, 2))
+    cli.add_argument("dx", type=float, nargs="?", default=0.02)
+    cli.add_argument("start", type=float, nargs="?", default=7.0)
+    cli.add_argument("--save", default=None)
+    a = cli.parse_args()
+    main(a.order, a.dx, a.start, a.save)

@@ -21,18 +21,14 @@ thread, numba's cache warm). The numbers: docs/validation.md, standing wave.
 import sys
 
 import numpy as np
-import yaml
 from scipy.spatial import cKDTree
 
 from isph.particles import FLUID
-from tests.physics.test_designs import DESIGN_DIR
+from tests.physics.test_designs import designs_collisions
 from tests.physics.test_standing_wave import standing_wave_simulation
 
 DETACHED = 1.5  # nearest fluid neighbour farther than this many spacings: off the surface
 WALL_STRIP = 3.0  # spacings from a wall's face
-# the designs' free_surface section, as their files declare it (the same in all three)
-DESIGNS_FREE_SURFACE = yaml.safe_load(
-    (DESIGN_DIR / "vertical.yaml").read_text())["free_surface"]
 
 
 def run(dx, periods, amplitude, free_surface=None):
@@ -71,8 +67,9 @@ def run(dx, periods, amplitude, free_surface=None):
 
 
 def main(dx=0.02, periods=8, amplitude=0.01, collisions=None):
-    free_surface = {"designs": DESIGNS_FREE_SURFACE,
-                    "pairs": {"collision_distance": DESIGNS_FREE_SURFACE["collision_distance"]}
+    designs = designs_collisions()
+    free_surface = {"designs": designs,
+                    "pairs": {"collision_distance": designs["collision_distance"]}
                     }.get(collisions)
     sim, peak, r = run(dx, periods, amplitude, free_surface)
     print(f"standing wave, dx = {dx} m, {periods} periods, a = {amplitude} m "
