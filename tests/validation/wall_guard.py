@@ -9,8 +9,9 @@ Prints the count (it equals the run's `wall_guard_corrections`), how many distin
 particles it concerned (the run's `wall_guard_particles`), the depth of the corrections (percentiles, mm), the share on the
 free surface, on the structure and at the paddle, the main direction of the push, and the
 count per second of simulated time, and the corrections and particles in front of the
-structure's face, on its crest and at the paddle (the first fluid row's distance from the
-guard on each face: `python -m tests.validation.wall_margins`).
+structure's face, on its crest, at the paddle and elsewhere, so that the four add up to
+the count (the first fluid row's distance from the guard on each face: `python -m
+tests.validation.wall_margins`).
 
     python -m tests.validation.wall_guard [design] [duration_s] [dx full]
 
@@ -88,6 +89,12 @@ def main(design="sloping", duration=6.0, dx=None):
                    (x < wall) & (x > wall - 1.0) & (z < crest - 0.5 * sim.scene.dx),
                    "on the crest and above it": (x >= wall - 0.1) & (z >= crest - 0.5 * sim.scene.dx),
                    "at the paddle": np.abs(x - pad) < 0.2}
+        named = np.zeros(len(x), bool)
+        for on in regions.values():
+            named |= on
+        # the rest: the bed behind the structure, below its crest, or the flume's bed
+        # between the paddle and the structure
+        regions["elsewhere"] = ~named
         if bw.get("type") == "sloping_wall":
             # distance before the correction from the slope's true face (its polygon's
             # edge through the berm's seaward end, 1:armour_slope), in spacings
