@@ -10,12 +10,14 @@ time a particle left, how many particle-steps and distinct particles were detach
 fastest fluid particle over the run against the wave's orbital speed aω, and the no-
 penetration guard's corrections.
 
-    python -m tests.validation.waterline [dx] [periods] [amplitude] [designs | pairs]
+    python -m tests.validation.waterline [dx] [periods] [amplitude] [designs | pairs] [--runs N]
 
 (defaults 0.02 m, 8 periods, 0.01 m; ``designs``: with the collisions of surface particles,
 with each other and with the walls, as the designs' files declare them; ``pairs``: with
-those between surface particles only). Under a minute at dx = 0.02 and 0.01 m alike (one
-thread, numba's cache warm). The numbers: docs/validation.md, standing wave.
+those between surface particles only; ``--runs N``: N runs with amplitudes spread over
+0.8–1.2 times the given one, and the number per run that leaves at a wall with its 95 %
+interval). Under a minute a run at dx = 0.02 and 0.01 m alike (one thread, numba's cache
+warm). The numbers: docs/validation.md, standing wave.
 """
 
 import sys
@@ -67,10 +69,7 @@ def run(dx, periods, amplitude, free_surface=None):
 
 
 def main(dx=0.02, periods=8, amplitude=0.01, collisions=None):
-    designs = designs_collisions()
-    free_surface = {"designs": designs,
-                    "pairs": {"collision_distance": designs["collision_distance"]}
-                    }.get(collisions)
+    free_surface = collisions_section(collisions)
     sim, peak, r = run(dx, periods, amplitude, free_surface)
     print(f"standing wave, dx = {dx} m, {periods} periods, a = {amplitude} m "
           f"(aω = {peak:.4f} m/s), {sim.n_steps} steps, free_surface {free_surface or {}}")
@@ -82,6 +81,51 @@ def main(dx=0.02, periods=8, amplitude=0.01, collisions=None):
           f"guard corrections {sim.stepper.wall_hits}")
 
 
+def collisions_section(collisions):
+    """The ``free_surface`` section for ``designs``, ``pairs`` or none (None)."""
+    designs = designs_collisions()
+    return {"designs": designs,
+            "pairs": {"collision_distance": designs["collision_distance"]}}.get(collisions)
+
+
+def poisson_interval(count, level=0.95):
+    """The exact (Garwood) interval of a Poisson mean from one observed ``count``."""
+    from scipy.stats import chi2
+    alpha = 1.0 - level
+    low = 0.0 if count == 0 else 0.5 * chi2.ppf(alpha / 2, 2 * count)
+    return low, 0.5 * chi2.ppf(1 - alpha / 2, 2 * count + 2)
+
+
+def rate(dx=0.02, periods=8, amplitude=0.01, collisions=None, runs=9):
+    """``runs`` standing waves with amplitudes spread evenly over 0.8–1.2 ``amplitude``
+    (each run is one sample of the waterline's disorder): per run the particles that left
+    within 3 dx of a wall and anywhere; then their totals with the 95 % interval of the
+    mean number per run that leaves at a wall (Poisson, exact)."""
+    free_surface = collisions_section(collisions)
+    at_wall = anywhere = 0
+    print(f"standing wave, dx = {dx} m, {periods} periods, {runs} runs, free_surface "
+          f"{free_surface or {}}")
+    for a in np.linspace(0.8 * amplitude, 1.2 * amplitude, runs):
+        sim, peak, r = run(dx, periods, float(a), free_surface)
+        at_wall += len(r["ids_wall"])
+        anywhere += len(r["ids"])
+        print(f"  a = {a:.4f} m: at a wall {len(r['ids_wall'])} (first {r['first_wall']:.2f} s)"
+              f", anywhere {len(r['ids'])}, fastest {r['speed'] / peak:.1f} aω, guard "
+              f"{sim.stepper.wall_hits}")
+    low, high = poisson_interval(at_wall)
+    print(f"  in all: {at_wall} particles left at a wall, {anywhere} anywhere; per run at a "
+          f"wall {at_wall / runs:.2f} [{low / runs:.2f}, {high / runs:.2f}] (95 %)")
+
+
 if __name__ == "__main__":
-    main(*(a if i == 3 else float(a) if i != 1 else int(a)
-           for i, a in enumerate(sys.argv[1:])))
+    args = sys.argv[1:]
+    runs = None
+    if "--runs" in args:
+        i = args.index("--runs")
+        runs = int(args[i + 1])
+        del args[i:i + 2]
+    values = [a if i == 3 else float(a) if i != 1 else int(a) for i, a in enumerate(args)]
+    if runs:
+        rate(*values, runs=runs)
+    else:
+        main(*values)
