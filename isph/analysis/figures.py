@@ -327,6 +327,17 @@ def _interval_text(r, column, low, high):
     return _pct(r[column])
 
 
+def repeat_range(waves):
+    """Per wave of one design's per-wave table (columns ``wave``, ``volume_m2``): the mean
+    volume over the repeats and how far the smallest lies below it and the largest above
+    it (m³/m, Series by wave), never negative: where the repeats agree to the bit (the
+    same particles crossed), their mean can differ from them by a rounding, which a bar
+    cannot draw."""
+    per = waves.groupby("wave")["volume_m2"]
+    mean = per.mean()
+    return mean, (mean - per.min()).clip(lower=0.0), (per.max() - mean).clip(lower=0.0)
+
+
 def plot_overtopping(records, summary, waves, window, baseline):
     """Fig. 11: (a) cumulative overtopping volume (m³/m) of every design (``records``:
     {name: (t, V)}, repeat 0) with the analysis window shaded and, per design, its increase
@@ -361,10 +372,9 @@ def plot_overtopping(records, summary, waves, window, baseline):
     ax.set_ylim(bottom=0.0)
     width = 0.8 / max(1, len(names))
     for i, name in enumerate(names):
-        per = waves[waves["design"] == name].groupby("wave")["volume_m2"]
-        mean, low, high = per.mean(), per.min(), per.max()
+        mean, below, above = repeat_range(waves[waves["design"] == name])
         pos = mean.index.values + (i - (len(names) - 1) / 2) * width
-        bars = {"yerr": np.vstack([mean - low, high - mean]), "capsize": 2,
+        bars = {"yerr": np.vstack([below, above]), "capsize": 2,
                 "error_kw": {"lw": 0.8}} if n_rep > 1 else {}
         bx.bar(pos, mean.values, width=width, color=colours[name], label=name, **bars)
     bx.set_xlabel(f"wave in the window (T = {window.period:g} s)")

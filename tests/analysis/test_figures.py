@@ -144,3 +144,19 @@ def test_field_figure_uses_the_given_colour_limits(tmp_path):
     colorbar = fig.axes[-1]
     assert colorbar.get_ylim() == pytest.approx((0.0, 0.4))
     assert [ax.get_title(loc="left")[:3] for ax in fig.axes[:2]] == ["(a)", "(b)"]
+
+
+def test_repeat_range_of_waves_whose_repeats_agree_is_zero_not_negative():
+    """Three repeats that overtop the same particles in wave 2 (0.01240301013 m³/m each,
+    as the vertical design's did in one paper run, where the figure's bar then failed):
+    their mean is a rounding below them, and the bar below it is 0, not negative, the
+    one above a rounding; where the repeats differ the bars reach their smallest and
+    largest."""
+    v = 0.01240301013
+    waves = pd.DataFrame({"wave": [1, 1, 1, 2, 2, 2],
+                          "volume_m2": [0.01, 0.02, 0.03, v, v, v]})
+    assert waves[waves["wave"] == 2]["volume_m2"].mean() < v  # the rounding
+    mean, below, above = figures.repeat_range(waves)
+    assert below[2] == 0.0 and 0.0 <= above[2] < 1e-15
+    assert below[1] == pytest.approx(0.01) and above[1] == pytest.approx(0.01)
+    assert mean[1] == pytest.approx(0.02)
