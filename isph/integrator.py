@@ -109,10 +109,12 @@ class ProjectionStep:
         self.rho_threshold = fs.density_threshold
         self.collision_distance = fs.collision_distance * self.dx
         self.wall_collision_distance = fs.wall_collision_distance * self.dx
+        self.clip_negative_pressure = fs.clip_negative_pressure
         sh = scene.shifting
         self.shifting = sh.enabled
         self.shift_coefficient = sh.coefficient
         self.shift_max = sh.max_fraction * self.dx
+        self.shift_tangential = sh.surface == "tangential"
         self.viscous = scene.nu > 0.0
         self.sps = scene.physics.turbulence == "sps"
         self.smagorinsky = scene.physics.smagorinsky
@@ -314,6 +316,9 @@ class ProjectionStep:
         t0 = time.perf_counter()
         p_new = np.zeros(P.n)
         p_new[unknown] = sol
+        if self.clip_negative_pressure:
+            # water next to a free surface holds no tension: the surface would give
+            p_new[near_surface & (p_new < 0.0)] = 0.0
         # back layers: the pressure of their front particle plus the hydrostatic
         # difference (what the outputs show; the sums above extrapolate per pair)
         boundaries.back_layer_pressure(p_new, xs, zs, P.backing, self.rho0, gax, gaz)
@@ -363,7 +368,7 @@ class ProjectionStep:
             # their skin: the two positions differ by ½ Δt² |a|)
             dxs, dzs = shifting.shift(x_new, z_new, u_new, w_new, start, index, self.volume,
                                       self.h, self.dx, dt, self.shift_coefficient,
-                                      self.shift_max, fluid, free)
+                                      self.shift_max, fluid, free, self.shift_tangential)
             x_new += dxs
             z_new += dzs
             T.add("shifting", time.perf_counter() - t0)

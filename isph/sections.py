@@ -65,22 +65,26 @@ class PressureSolver:
 class FreeSurface:
     """Free-surface detection (`isph.free_surface`): the ∇·r and ρ/ρ0 thresholds, the
     surface-collision distance between particles and the one from a solid's face, in
-    units of dx (0: off)."""
+    units of dx (0: off), and whether negative pressures next to the surface are set to
+    zero."""
 
     divergence_threshold: float
     density_threshold: float
     collision_distance: float
     wall_collision_distance: float
+    clip_negative_pressure: bool
 
 
 @dataclass(frozen=True)
 class Shifting:
-    """Particle shifting (`isph.physics.shifting`): on or off, its coefficient and the
-    largest shift per step as a fraction of dx."""
+    """Particle shifting (`isph.physics.shifting`): on or off, its coefficient, the
+    largest shift per step as a fraction of dx, and what surface particles get
+    (``none`` or ``tangential``)."""
 
     enabled: bool
     coefficient: float
     max_fraction: float
+    surface: str
 
 
 @dataclass(frozen=True)

@@ -88,3 +88,31 @@ def test_a_waterline_is_on_a_wall_that_stands_not_on_a_bed():
     side = free_surface.walls_at_surface_level(~fluid, fluid, z, np.zeros(x.size),
                                                pairs.start, pairs.index, 0.5 * DX)
     assert np.all(side[~fluid & np.isclose(z, -0.01)])
+
+
+def test_negative_pressures_next_to_the_surface_are_set_to_zero_where_the_scene_asks():
+    """`free_surface.clip_negative_pressure`. A still tank whose top rows are stretched
+    upwards (w growing with height, ∇·u = 5 1/s in the top 0.06 m): the step's solve
+    answers the expansion with negative pressures there. With the option every one of
+    them is zero after the step and no other fluid pressure differs by a bit; without it
+    they stay negative. (The walls' back layers follow their front particles.)"""
+    from isph import scene as scene_mod
+    from isph.particles import FLUID
+    from isph.simulation import Simulation
+    from tests.conftest import tank
+
+    def stepped(clip):
+        d = tank(width=0.3, depth=0.12, dx=0.02, duration=0.01,
+                 free_surface={"clip_negative_pressure": clip})
+        sim = Simulation(scene_mod.from_dict(d), progress=False)
+        P = sim.particles
+        top = (P.kind == FLUID) & (P.z > 0.06)
+        P.w[top] = 5.0 * (P.z[top] - 0.06)
+        sim.advance(0.001)
+        return sim.particles.p[sim.particles.kind == FLUID].copy()
+
+    kept, clipped = stepped(False), stepped(True)
+    changed = kept != clipped
+    assert changed.sum() >= 5, changed.sum()
+    assert np.all(kept[changed] < 0.0) and np.all(clipped[changed] == 0.0)
+    assert clipped.min() >= kept.min() and kept.min() < -10.0, kept.min()

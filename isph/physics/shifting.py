@@ -7,12 +7,14 @@ keeps the arrangement uniform and so keeps the ISPH pressure free of noise:
 
 with R = 0.2 (the anti-clumping term of Lind et al.), V_b = m/ρ0, A the scene's
 ``coefficient`` (default 2) and |δr| capped at ``max_fraction``·Δx. On the free surface
-only the component tangent to the surface is kept, so that the surface does not diffuse;
-but the normal n = −∇C/|∇C| is taken from this same sum, so it is parallel to the shift
-and nothing is left: surface particles are not shifted (`pytest
-tests/physics/test_shifting.py`). A normal from the plain gradient Σ_b V_b ∇_a W_ab,
-which leaves the tangential part, was tried and not kept (docs/validation.md, standing
-wave).
+only the component tangent to the surface is kept, so that the surface does not diffuse.
+With ``surface: none`` (the default) the normal n = −∇C/|∇C| is taken from this same sum,
+so it is parallel to the shift and nothing is left: surface particles are not shifted.
+With ``surface: tangential`` the normal is taken from the plain kernel gradient
+Σ_b ∇_a W_ab (V_b is the same for all), which the anti-clumping term does not turn, and
+surface particles keep the part of their shift along the surface, as Lind et al. shift
+them (`pytest tests/physics/test_shifting.py`; what it does at a wall's waterline and to
+the dam break's front: docs/validation.md, standing wave).
 """
 
 import math
@@ -53,9 +55,27 @@ def _pair_weights(d2, volume, h, inv_w_dx):
         d2[k] = f if r > 0.0 else 0.0
 
 
+@njit(cache=True)
+def _plain_gradient(a, x, z, start, index, h):
+    """Σ_b ∇_a W_ab (1/m³ without the volume) at particle a: the direction of the
+    concentration gradient without the anti-clumping term."""
+    gx = 0.0
+    gz = 0.0
+    for k in range(start[a], start[a + 1]):
+        b = index[k]
+        rx = x[a] - x[b]
+        rz = z[a] - z[b]
+        r = math.sqrt(rx * rx + rz * rz)
+        if r > 0.0:
+            dwr = w_and_dw_dr(r, h)[1]
+            gx += dwr * rx / r
+            gz += dwr * rz / r
+    return gx, gz
+
+
 @njit(cache=True, parallel=True)
 def _displacements(x, z, u, v, start, index, fk, h, dt, coefficient, max_shift, targets,
-                   surface):
+                   surface, tangential):
     n = x.shape[0]
     sx_out = np.zeros(n)
     sz_out = np.zeros(n)
@@ -73,6 +93,8 @@ def _displacements(x, z, u, v, start, index, fk, h, dt, coefficient, max_shift, 
         sx = -d * gx
         sz = -d * gz
         if surface[a]:
+            if tangential:
+                gx, gz = _plain_gradient(a, x, z, start, index, h)
             g = math.hypot(gx, gz)
             if g > 0.0:
                 nx = -gx / g
@@ -89,9 +111,12 @@ def _displacements(x, z, u, v, start, index, fk, h, dt, coefficient, max_shift, 
     return sx_out, sz_out
 
 
-def shift(x, z, u, v, start, index, volume, h, dx, dt, coefficient, max_shift, targets, surface):
+def shift(x, z, u, v, start, index, volume, h, dx, dt, coefficient, max_shift, targets, surface,
+          tangential=False):
     """Displacements (δx, δz) in m for the particles flagged in ``targets``, the
-    concentration gradient taken at (x, z) (m) over the lists (start, index).
+    concentration gradient taken at (x, z) (m) over the lists (start, index);
+    ``surface`` flags the free-surface particles, ``tangential`` shifts them along the
+    surface (``surface: tangential``) rather than not at all.
 
     The kernel is evaluated again at (x, z), in three passes: the pairs' squared
     distances, each pair's weight, then the sums, which add the same terms in the same
@@ -103,4 +128,5 @@ def shift(x, z, u, v, start, index, volume, h, dx, dt, coefficient, max_shift, t
     _squared_distances(x, z, start, index, targets, buf)
     _pair_weights(buf, float(volume), float(h), 1.0 / w(dx, h))
     return _displacements(x, z, u, v, start, index, buf, float(h), float(dt),
-                          float(coefficient), float(max_shift), targets, surface)
+                          float(coefficient), float(max_shift), targets, surface,
+                          bool(tangential))

@@ -200,6 +200,7 @@ properties:
       density_threshold: {type: number, minimum: 0, maximum: 1, default: 0.0}
       collision_distance: {type: number, minimum: 0, maximum: 1, default: 0.0}
       wall_collision_distance: {type: number, minimum: 0, maximum: 1, default: 0.0}
+      clip_negative_pressure: {type: boolean, default: false}
   time_step:
     type: object
     additionalProperties: false
@@ -217,3 +218,4 @@ properties:
       enabled: {type: boolean, default: true}
       coefficient: {type: number, minimum: 0, default: 2.0}
       max_fraction: {type: number, minimum: 0, maximum: 0.5, default: 0.1}
+      surface: {enum: [none, tangential], default: none}

@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from isph.kernels import w_and_dw_dr
 from isph.neighbours import find_neighbours
 from isph.physics import shifting
 
@@ -16,10 +17,24 @@ def lattice(n=11):
     return X.ravel(), Z.ravel()
 
 
-def shift(x, z, u, w, targets, surface, coefficient=2.0, max_fraction=0.5, dt=1e-3):
+def surface_block():
+    """A lattice block whose top row, at z = 0, is its free surface, with the surface
+    particle at x = 0 moved 0.2 dx along it: (x, z, top row, that particle, the
+    particles away from the block's sides, u = 0.5 m/s everywhere)."""
+    x, z = lattice()
+    keep = z <= 0.0
+    x, z = x[keep], z[keep]
+    top = np.isclose(z, 0.0)
+    a = int(np.flatnonzero(top & np.isclose(x, 0.0))[0])
+    x[a] += 0.2 * DX
+    return x, z, top, a, np.abs(x) < 7.5 * DX, np.full(x.size, 0.5)
+
+
+def shift(x, z, u, w, targets, surface, coefficient=2.0, max_fraction=0.5, dt=1e-3,
+          tangential=False):
     start, index = find_neighbours(x, z, np.ones(x.size, bool), 2 * H)
     return shifting.shift(x, z, u, w, start, index, VOLUME, H, DX, dt, coefficient,
-                          max_fraction * DX, targets, surface)
+                          max_fraction * DX, targets, surface, tangential)
 
 
 def test_a_displaced_particle_is_shifted_back_and_a_regular_lattice_not_at_all():
@@ -58,15 +73,8 @@ def test_on_the_free_surface_the_normal_shift_is_removed():
     its site keeps no shift along the normal n = −∇C/|∇C|, while the same particle
     unflagged is shifted, out of the block. (The normal is taken from the same sum as
     the shift, so nothing tangential is left either: surface particles are not shifted.)"""
-    x, z = lattice()
-    keep = z <= 0.0  # a block whose top row at z = 0 is the surface
-    x, z = x[keep], z[keep]
+    x, z, top, a, targets, u = surface_block()
     n = x.size
-    top = np.isclose(z, 0.0)
-    a = int(np.flatnonzero(top & np.isclose(x, 0.0))[0])
-    x[a] += 0.2 * DX
-    targets = np.abs(x) < 7.5 * DX
-    u = np.full(n, 0.5)
     sx, sz = shift(x, z, u, np.zeros(n), targets, top)
     free_x, free_z = shift(x, z, u, np.zeros(n), targets, np.zeros(n, bool))
     assert free_z[a] > 0.1 * abs(free_x[a]) > 0.0  # unflagged: pushed out of the block
@@ -76,3 +84,28 @@ def test_on_the_free_surface_the_normal_shift_is_removed():
     # the rows below the surface are shifted as before
     below = targets & ~top & (z > -3.5 * DX)
     np.testing.assert_array_equal(sx[below], free_x[below])
+
+
+def test_with_surface_tangential_a_surface_particle_is_shifted_along_the_surface_only():
+    """`shifting.surface: tangential`. A surface particle moved 0.2 dx along the surface
+    is shifted back towards its site; what it keeps of its shift has no component along
+    the normal of the plain kernel gradient, −Σ_b ∇_a W_ab (computed here pair by pair);
+    with ``none`` the same particle is not shifted at all. The rows below the surface
+    are shifted as with ``none``."""
+    x, z, top, a, targets, u = surface_block()
+    n = x.size
+    sx, sz = shift(x, z, u, np.zeros(n), targets, top, tangential=True)
+    none_x, none_z = shift(x, z, u, np.zeros(n), targets, top)
+    assert abs(none_x[a]) < 1e-18 and abs(none_z[a]) < 1e-18, (none_x[a], none_z[a])
+    assert sx[a] < -1e-3 * DX, sx[a]  # back towards its site
+    g = np.zeros(2)
+    for b in range(n):
+        r = np.hypot(x[a] - x[b], z[a] - z[b])
+        if 0.0 < r < 2 * H:
+            g += w_and_dw_dr(r, H)[1] * np.array([x[a] - x[b], z[a] - z[b]]) / r
+    normal = -g / np.hypot(*g)
+    assert normal[1] > 0.95  # the outward normal, within 15° of vertical: tilted by the move
+    assert abs(sx[a] * normal[0] + sz[a] * normal[1]) <= 1e-12 * np.hypot(sx[a], sz[a])
+    below = targets & ~top
+    np.testing.assert_array_equal(sx[below], none_x[below])
+    np.testing.assert_array_equal(sz[below], none_z[below])

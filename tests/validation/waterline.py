@@ -10,13 +10,15 @@ time a particle left, how many particle-steps and distinct particles were detach
 fastest fluid particle over the run against the wave's orbital speed aω, and the no-
 penetration guard's corrections.
 
-    python -m tests.validation.waterline [dx] [periods] [amplitude] [designs | pairs] [--runs N]
+    python -m tests.validation.waterline [dx] [periods] [amplitude] [designs | pairs]
+        [--runs N] [--surface]
 
 (defaults 0.02 m, 8 periods, 0.01 m; ``designs``: with the collisions of surface particles,
 with each other and with the walls, as the designs' files declare them; ``pairs``: with
 those between surface particles only; ``--runs N``: N runs with amplitudes spread over
 0.8–1.2 times the given one, and the number per run that leaves at a wall with its 95 %
-interval). Under a minute a run at dx = 0.02 and 0.01 m alike (one thread, numba's cache
+interval; ``--surface``: with `shifting.surface: tangential` and
+`free_surface.clip_negative_pressure: true`). Under a minute a run at dx = 0.02 and 0.01 m alike (one thread, numba's cache
 warm). The numbers: docs/validation.md, standing wave.
 """
 
@@ -33,9 +35,10 @@ DETACHED = 1.5  # nearest fluid neighbour farther than this many spacings: off t
 WALL_STRIP = 3.0  # spacings from a wall's face
 
 
-def run(dx, periods, amplitude, free_surface=None):
+def run(dx, periods, amplitude, free_surface=None, shifting=None):
     sim, k, peak = standing_wave_simulation(dx=dx, periods=periods, amplitude=amplitude,
-                                            free_surface=free_surface or {})
+                                            free_surface=free_surface or {},
+                                            shifting=shifting or {})
     length = 2 * np.pi / k
     step = sim.stepper.step
     found = {"first": np.nan, "first_wall": np.nan, "steps": 0, "steps_wall": 0,
@@ -68,11 +71,12 @@ def run(dx, periods, amplitude, free_surface=None):
     return sim, peak, found
 
 
-def main(dx=0.02, periods=8, amplitude=0.01, collisions=None):
-    free_surface = collisions_section(collisions)
-    sim, peak, r = run(dx, periods, amplitude, free_surface)
+def main(dx=0.02, periods=8, amplitude=0.01, collisions=None, surface=False):
+    free_surface, shifting = sections(collisions, surface)
+    sim, peak, r = run(dx, periods, amplitude, free_surface, shifting)
     print(f"standing wave, dx = {dx} m, {periods} periods, a = {amplitude} m "
-          f"(aω = {peak:.4f} m/s), {sim.n_steps} steps, free_surface {free_surface or {}}")
+          f"(aω = {peak:.4f} m/s), {sim.n_steps} steps, free_surface {free_surface}, "
+          f"shifting {shifting}")
     print(f"  anywhere: first left at t = {r['first']:.3f} s, {r['steps']} particle-steps, "
           f"{len(r['ids'])} particles")
     print(f"  within {WALL_STRIP:g} dx of a wall: first left at t = {r['first_wall']:.3f} s, "
@@ -81,11 +85,19 @@ def main(dx=0.02, periods=8, amplitude=0.01, collisions=None):
           f"guard corrections {sim.stepper.wall_hits}")
 
 
-def collisions_section(collisions):
-    """The ``free_surface`` section for ``designs``, ``pairs`` or none (None)."""
+def sections(collisions, surface=False):
+    """The ``free_surface`` and ``shifting`` sections: the collisions for ``designs``,
+    ``pairs`` or none (None); with ``surface``, surface particles shifted along the
+    surface and negative pressures next to it set to zero."""
     designs = designs_collisions()
-    return {"designs": designs,
-            "pairs": {"collision_distance": designs["collision_distance"]}}.get(collisions)
+    free_surface = dict({"designs": designs,
+                         "pairs": {"collision_distance": designs["collision_distance"]}
+                         }.get(collisions) or {})
+    shifting = {}
+    if surface:
+        free_surface["clip_negative_pressure"] = True
+        shifting["surface"] = "tangential"
+    return free_surface, shifting
 
 
 def poisson_interval(count, level=0.95):
@@ -96,17 +108,17 @@ def poisson_interval(count, level=0.95):
     return low, 0.5 * chi2.ppf(1 - alpha / 2, 2 * count + 2)
 
 
-def rate(dx=0.02, periods=8, amplitude=0.01, collisions=None, runs=9):
+def rate(dx=0.02, periods=8, amplitude=0.01, collisions=None, surface=False, runs=9):
     """``runs`` standing waves with amplitudes spread evenly over 0.8–1.2 ``amplitude``
     (each run is one sample of the waterline's disorder): per run the particles that left
     within 3 dx of a wall and anywhere; then their totals with the 95 % interval of the
     mean number per run that leaves at a wall (Poisson, exact)."""
-    free_surface = collisions_section(collisions)
+    free_surface, shifting = sections(collisions, surface)
     at_wall = anywhere = 0
     print(f"standing wave, dx = {dx} m, {periods} periods, {runs} runs, free_surface "
-          f"{free_surface or {}}")
+          f"{free_surface}, shifting {shifting}")
     for a in np.linspace(0.8 * amplitude, 1.2 * amplitude, runs):
-        sim, peak, r = run(dx, periods, float(a), free_surface)
+        sim, peak, r = run(dx, periods, float(a), free_surface, shifting)
         at_wall += len(r["ids_wall"])
         anywhere += len(r["ids"])
         print(f"  a = {a:.4f} m: at a wall {len(r['ids_wall'])} (first {r['first_wall']:.2f} s)"
@@ -119,6 +131,9 @@ def rate(dx=0.02, periods=8, amplitude=0.01, collisions=None, runs=9):
 
 if __name__ == "__main__":
     args = sys.argv[1:]
+    surface = "--surface" in args
+    if surface:
+        args.remove("--surface")
     runs = None
     if "--runs" in args:
         i = args.index("--runs")
@@ -126,6 +141,6 @@ if __name__ == "__main__":
         del args[i:i + 2]
     values = [a if i == 3 else float(a) if i != 1 else int(a) for i, a in enumerate(args)]
     if runs:
-        rate(*values, runs=runs)
+        rate(*values, surface=surface, runs=runs)
     else:
-        main(*values)
+        main(*values, surface=surface)
