@@ -108,6 +108,9 @@ def _check_consistency(d):
             raise SceneError(f"fluid_regions[{i}].box: x1 > x0 and z1 > z0 are required")
         if x0 < dom["xmin"] or x1 > dom["xmax"] or z0 < dom["zmin"] or z1 > dom["zmax"]:
             raise SceneError(f"fluid_regions[{i}].box: lies outside the domain")
+        if _lattice_nodes(x0, x1, d["dx"]) == 0 or _lattice_nodes(z0, z1, d["dx"]) == 0:
+            raise SceneError(f"fluid_regions[{i}].box: {reg['box']} holds no particle of "
+                             f"the lattice (nodes at (i + 1/2) dx, dx = {d['dx']} m)")
     for name in ("gauges", "probes"):
         for i, g in enumerate(d[name]):
             if not dom["xmin"] <= g["x"] <= dom["xmax"]:
@@ -154,6 +157,11 @@ def _check_consistency(d):
                          "pumped back through the paddle's face)")
 
 
+def _lattice_nodes(a, b, dx):
+    """How many lattice coordinates (i + 1/2) dx lie in [a, b) (m)."""
+    return max(0, int(np.ceil(b / dx - 0.5)) - int(np.ceil(a / dx - 0.5)))
+
+
 def _paddle_excursion(pad, g):
     """(lowest, highest) x of the paddle's face over its target motion, m: sampled over
     the ramp and the period after it (64 samples a period, at most 20,000), where the
@@ -169,10 +177,17 @@ def _paddle_excursion(pad, g):
     return float(x.min()), float(x.max()), paddle.stroke
 
 
+# the shortest paddle wave a scene may ask for, in particle spacings (the presets' wave is
+# 220 of them long at dx = 0.01 m, the steep wave of the extremes 98)
+MIN_WAVELENGTH_SPACINGS = 10
+
+
 def _check_paddle_travel(pad, d, mid_depth, solids):
-    """The face's travel [x − S/2, x + S/2] (the target motion's, ramp included) must
-    stay half a spacing inside the domain, a spacing short of the far end of the fluid
-    and out of the solids: a face at the domain's end pulls the fluid that follows it
+    """The paddle's wave must be at least `MIN_WAVELENGTH_SPACINGS` spacings long (a
+    period of 1e-14 s drove the face at 5e11 m/s, and the neighbour search of the first
+    step ran out of memory). The face's travel [x − S/2, x + S/2] (the target motion's,
+    ramp included) must stay half a spacing inside the domain, a spacing short of the far
+    end of the fluid and out of the solids: a face at the domain's end pulls the fluid that follows it
     (which the walls keep no closer than the face) out of the domain, and one that
     reaches a solid or the fluid's end squeezes the water through it."""
     g = abs(float(d["gravity"]))
@@ -184,6 +199,13 @@ def _check_paddle_travel(pad, d, mid_depth, solids):
     except (OverflowError, ZeroDivisionError, ValueError):
         raise SceneError(f"paddle: period {pad['period']} s in depth {pad['depth']} m is "
                          f"outside what linear wavemaker theory can evaluate") from None
+    from .paddle import wavenumber
+    length = 2.0 * np.pi / wavenumber(pad["period"], pad["depth"], g)
+    if not length >= MIN_WAVELENGTH_SPACINGS * d["dx"]:
+        raise SceneError(f"paddle.period: {pad['period']} s makes a wave {length:.3g} m "
+                         f"long in depth {pad['depth']} m, shorter than "
+                         f"{MIN_WAVELENGTH_SPACINGS} spacings (dx = {d['dx']} m): the "
+                         f"particles cannot resolve it")
     if "stroke" in pad:
         what = f"paddle.stroke: {pad['stroke']} m moves"
     else:

@@ -133,6 +133,34 @@ def test_a_paddle_travelling_out_of_the_flume_is_refused(tank_scene, change, mes
     assert "\n" not in str(err.value)
 
 
+def test_a_fluid_region_holding_no_particle_is_refused(tank_scene):
+    """A box 1e-9 m tall (a fuzzed scene's) lies between two rows of the lattice: it
+    holds no particle, and is refused before any work; one a row tall holds one."""
+    d = tank_scene(dx=0.02)
+    d["fluid_regions"] = [{"box": [0.0, 0.0, 1.0, 1e-9]}]
+    with pytest.raises(scene.SceneError) as err:
+        scene.from_dict(d)
+    assert str(err.value) == ("fluid_regions[0].box: [0.0, 0.0, 1.0, 1e-09] holds no "
+                              "particle of the lattice (nodes at (i + 1/2) dx, dx = 0.02 m)")
+    d["fluid_regions"] = [{"box": [0.0, 0.0, 1.0, 0.011]}]
+    scene.from_dict(d)
+
+
+@pytest.mark.parametrize("period, length", [(1e-14, "1.56e-28"), (0.2, "0.0625")])
+def test_a_paddle_wave_shorter_than_ten_spacings_is_refused(tank_scene, period, length):
+    """A period of 1e-14 s (which a fuzzed scene had) would drive the face at 5e11 m/s;
+    0.2 s makes a wave of 0.0625 m = 3 spacings at dx = 0.02 m (deep water, gT²/2π):
+    neither can be resolved, and both are refused before any work."""
+    d = paddle_tank(tank_scene, stroke=0.2)
+    d["paddle"]["period"] = period
+    with pytest.raises(scene.SceneError) as err:
+        scene.from_dict(d)
+    msg = str(err.value)
+    assert msg.startswith(f"paddle.period: {period} s makes a wave {length} m long") and (
+        "shorter than 10 spacings (dx = 0.02 m)" in msg), msg
+    assert "\n" not in msg
+
+
 def test_the_typed_sections_carry_the_schemas_defaults(tank_scene):
     """Each section's dataclass holds what the schema's defaults fill in, typed; a
     section the scene lacks is None; the key `return` is the field `return_mode`."""
