@@ -187,9 +187,9 @@ def _check_paddle_travel(pad, d, mid_depth, solids):
     period of 1e-14 s drove the face at 5e11 m/s, and the neighbour search of the first
     step ran out of memory). The face's travel [x − S/2, x + S/2] (the target motion's,
     ramp included) must stay half a spacing inside the domain, a spacing short of the far
-    end of the fluid and out of the solids: a face at the domain's end pulls the fluid that follows it
-    (which the walls keep no closer than the face) out of the domain, and one that
-    reaches a solid or the fluid's end squeezes the water through it."""
+    end of the fluid and out of the solids: a face at the domain's end pulls the fluid
+    that follows it (which the walls keep no closer than the face) out of the domain, and
+    one that reaches a solid or the fluid's end squeezes the water through it."""
     g = abs(float(d["gravity"]))
     if g == 0.0:
         raise SceneError("gravity: 0 leaves the paddle's wave undefined (linear wavemaker "

@@ -18,11 +18,12 @@ with each other and with the walls, as the designs' files declare them; ``pairs`
 those between surface particles only; ``--runs N``: N runs with amplitudes spread over
 0.8–1.2 times the given one, and the number per run that leaves at a wall with its 95 %
 interval; ``--surface``: with `shifting.surface: tangential` and
-`free_surface.clip_negative_pressure: true`). Under a minute a run at dx = 0.02 and 0.01 m alike (one thread, numba's cache
-warm). The numbers: docs/validation.md, standing wave.
+`free_surface.clip_negative_pressure: true`). Under a minute a run at dx = 0.02 and
+0.01 m alike (one thread, numba's cache warm). The numbers: docs/validation.md, standing
+wave.
 """
 
-import sys
+import argparse
 
 import numpy as np
 from scipy.spatial import cKDTree
@@ -130,17 +131,16 @@ def rate(dx=0.02, periods=8, amplitude=0.01, collisions=None, surface=False, run
 
 
 if __name__ == "__main__":
-    args = sys.argv[1:]
-    surface = "--surface" in args
-    if surface:
-        args.remove("--surface")
-    runs = None
-    if "--runs" in args:
-        i = args.index("--runs")
-        runs = int(args[i + 1])
-        del args[i:i + 2]
-    values = [a if i == 3 else float(a) if i != 1 else int(a) for i, a in enumerate(args)]
-    if runs:
-        rate(*values, surface=surface, runs=runs)
+    cli = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    cli.add_argument("dx", type=float, nargs="?", default=0.02)
+    cli.add_argument("periods", type=int, nargs="?", default=8)
+    cli.add_argument("amplitude", type=float, nargs="?", default=0.01)
+    cli.add_argument("collisions", nargs="?", choices=("designs", "pairs"), default=None)
+    cli.add_argument("--runs", type=int, default=None)
+    cli.add_argument("--surface", action="store_true")
+    a = cli.parse_args()
+    values = (a.dx, a.periods, a.amplitude, a.collisions)
+    if a.runs:
+        rate(*values, surface=a.surface, runs=a.runs)
     else:
-        main(*values, surface=surface)
+        main(*values, surface=a.surface)
