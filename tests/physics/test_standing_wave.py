@@ -19,6 +19,15 @@ and at dx = 0.01 and 0.005 m alike (0.92, 0.63, 0.65 at 0.02 m), and ran 4 % fas
 sixth crossing 0.11 s early): in the rows below the surface, whose kernel support the air
 cuts, eq 11 is not zero for a uniform pressure. The second test asserts that failure, so that it stays
 measured.
+
+Run longer and steeper (a = 0.025 m, ka = 0.12, eight periods, dx = 0.01 m), the wave keeps
+its energy only where the surface particles are shifted along the surface
+(`shifting.surface: tangential`): a standing wave's kinetic energy averaged over a period is
+half its energy E0 (all kinetic at t = 0), and 2⟨KE⟩/E0 stays within 0.991–1.086 and W
+within 0.966–0.999 of aω. With the surface particles not shifted (`none`, the default) the
+surface's disorder, started at the walls' waterline, turns into motion: 2⟨KE⟩/E0 reaches
+1.75 and W falls to 0.82 in the same run (4.9 and 0.82 at dx = 0.02 m;
+`python -m tests.validation.standing_energy`, docs/validation.md).
 """
 
 import math
@@ -119,3 +128,12 @@ def test_eq_11_inside_the_fluid_damps_the_standing_wave():
     t, w = standing_wave("symmetric")
     amplitude = first_harmonic_per_period(t, w)
     assert amplitude[-1] < 0.85, amplitude
+
+
+@pytest.mark.slow
+def test_surface_shifted_along_the_surface_keeps_the_steep_standing_waves_energy():
+    from tests.validation.standing_energy import run
+    per_period, _ = run(dx=0.01, periods=8, amplitude=0.025, shift_surface="tangential")
+    energy, mode = per_period[:, 0], per_period[:, 1]
+    assert np.all(np.abs(energy - 1.0) < 0.15), energy
+    assert np.all(np.abs(mode - 1.0) < 0.05), mode

@@ -17,6 +17,7 @@ first harmonic's loss per metre along the gauges.
 
     python -m tests.validation.paddle_beat ORDER [dx] [window_start_s] [--save FILE.npz]
         [--surface] [--periods N] [--length L] [--span S] [--gauges N] [--dt-max DT]
+        [--shift-surface none|tangential]
 
 (ORDER 1, 2 or stream_function; dx default 0.02 m; ``--save`` keeps the gauges' records,
 t and η;
@@ -26,7 +27,8 @@ shifted along the surface and negative pressures next to it set to zero, as
 given, ``--span`` the gauges' span from x = 1 m, one beat length unless given,
 ``--gauges`` their number, 7 unless given: a window must end before the far wall's
 reflection, whose front travels at √(gd), is back at the last gauge; ``--dt-max`` the
-largest time step, s, the scene's default 2 ms unless given.)
+largest time step, s, the scene's default 2 ms unless given; ``--shift-surface``
+`shifting.surface` alone, without ``--surface``'s collisions and clipping.)
 """
 
 import argparse
@@ -50,12 +52,15 @@ def beat_length(ref):
     return 2.0 * math.pi / (wavenumber(T / 2.0, D) - 2.0 * ref.wavenumber)
 
 
-def flume(order, dx, gauges_x, duration, surface=False, length=LENGTH, dt_max=None):
+def flume(order, dx, gauges_x, duration, surface=False, length=LENGTH, dt_max=None,
+          shift_surface=None):
     t3 = 3 * dx
     extra = {} if dt_max is None else {"time_step": {"dt_max": dt_max}}
     if surface:
         from tests.validation.waterline import sections
         extra.update(zip(("free_surface", "shifting"), sections("designs", surface=True)))
+    if shift_surface is not None:
+        extra["shifting"] = {**extra.get("shifting", {}), "surface": shift_surface}
     return scene_mod.from_dict({**extra,
         "name": f"beat-order-{order}", "dx": dx, "duration": duration,
         "output_interval": duration, "gauge_interval": 0.01,
@@ -75,13 +80,13 @@ def spread(values):
 
 
 def main(order, dx=0.02, start=7.0, save=None, surface=False, periods=3, length=None,
-         span=None, n_gauges=N_GAUGES, dt_max=None):
+         span=None, n_gauges=N_GAUGES, dt_max=None, shift_surface=None):
     ref = waves.fenton(H, T, D)
     lb = beat_length(ref)
     span = lb if span is None else span
     xs = [1.0 + i * span / (n_gauges - 1) for i in range(n_gauges)]
     sim = Simulation(flume(order, dx, xs, start + periods * T + 0.2, surface,
-                           length or LENGTH, dt_max), progress=False)
+                           length or LENGTH, dt_max, shift_surface), progress=False)
     rec = GaugeRecord()
     sim.run(rec)
     if save:
@@ -137,6 +142,7 @@ if __name__ == "__main__":
     cli.add_argument("--span", type=float, default=None)
     cli.add_argument("--gauges", type=int, default=N_GAUGES)
     cli.add_argument("--dt-max", type=float, default=None)
+    cli.add_argument("--shift-surface", choices=("none", "tangential"), default=None)
     a = cli.parse_args()
     main(a.order, a.dx, a.start, a.save, a.surface, a.periods, a.length, a.span, a.gauges,
-         a.dt_max)
+         a.dt_max, a.shift_surface)

@@ -1,0 +1,88 @@
+"""Does the standing wave keep its energy? The tank of the standing-wave test, run long.
+
+The tank of `tests/physics/test_standing_wave.py` (one wavelength, T = 1 s, d = 0.28 m,
+walls at both ends, the mode's potential flow at t = 0 over a flat surface) run for
+``periods`` periods. A standing wave's kinetic energy averaged over a period is half its
+energy E0, which is all kinetic at t = 0, so 2⟨KE⟩/E0 stays 1 while the wave keeps its
+energy and the particles stay in order; it grows where the arrangement's disorder turns
+into motion (the surface "boils") and falls where the scheme damps the wave. Prints per
+period 2⟨KE⟩/E0, the mode's amplitude W/(aω) (its first harmonic over the period, as
+the test measures it) and the fluid's mean height above its start (mm: the lattice
+loosening), and the no-penetration guard's corrections over the run.
+
+    python -m tests.validation.standing_energy [dx] [periods] [amplitude]
+        [--dt-max DT] [--shift-surface none|tangential]
+
+(defaults 0.02 m, 8 periods, 0.025 m, the scene's steps (2 ms) and surface particles not
+shifted, `shifting.surface: none`.) Seconds a run at dx = 0.02 m, half a minute at
+0.01 m. The numbers: docs/validation.md, standing wave.
+"""
+
+import argparse
+import math
+
+import numpy as np
+
+from isph.paddle import wavenumber
+from isph.particles import FLUID
+from tests.physics.recording import GaugeRecord
+from tests.physics.test_standing_wave import DEPTH, PERIOD, standing_wave_simulation
+
+
+def run(dx=0.02, periods=8, amplitude=0.025, dt_max=None, shift_surface=None):
+    """Per period: (2⟨KE⟩/E0, W/(aω), mean height rise in m); and the guard's count."""
+    sections = {}
+    if dt_max is not None:
+        sections["time_step"] = {"dt_max": dt_max}
+    if shift_surface is not None:
+        sections["shifting"] = {"surface": shift_surface}
+    sim, k, peak = standing_wave_simulation(dx=dx, periods=periods, amplitude=amplitude,
+                                            **sections)
+    P = sim.particles
+    f = P.kind == FLUID
+    energy0 = 0.5 * np.sum(P.u[f] ** 2 + P.w[f] ** 2)  # per unit mass; all kinetic
+    z0 = np.mean(P.z[f])
+    rows = []
+    step = sim.stepper.step
+
+    def step_and_sample(dt, moving=None):
+        out = step(dt, moving)
+        Q = sim.particles
+        q = Q.kind == FLUID
+        phi = np.sinh(k * Q.z[q]) / np.sinh(k * DEPTH) * np.cos(k * Q.x[q])
+        rows.append((sim.t + dt, 0.5 * np.sum(Q.u[q] ** 2 + Q.w[q] ** 2),
+                     np.sum(Q.w[q] * phi) / np.sum(phi * phi) / peak, np.mean(Q.z[q]) - z0))
+        return out
+
+    sim.stepper.step = step_and_sample
+    sim.run(GaugeRecord())
+    t, ke, w, rise = np.array(rows).T
+    omega = 2 * math.pi / PERIOD
+    out = []
+    for p in range(periods):
+        m = (t > p * PERIOD) & (t <= (p + 1) * PERIOD + 1e-9)
+        dt = np.diff(np.concatenate([[t[m][0] - (t[m][1] - t[m][0])], t[m]]))
+        mode = abs(np.sum(w[m] * np.exp(-1j * omega * t[m]) * dt)) * 2 / PERIOD
+        out.append((2 * np.sum(ke[m] * dt) / PERIOD / energy0, mode, float(np.mean(rise[m]))))
+    return np.array(out), sim.stepper.wall_hits
+
+
+def main(dx, periods, amplitude, dt_max, shift_surface):
+    out, hits = run(dx, periods, amplitude, dt_max, shift_surface)
+    print(f"dx {dx} m, a {amplitude} m (ka {amplitude * wavenumber(PERIOD, DEPTH):.2f}), "
+          f"{periods} periods, dt_max {dt_max or 'scene'}, shifting.surface "
+          f"{shift_surface or 'none'}; guard corrections {hits}")
+    print("  period  2<KE>/E0  W/(a omega)  mean rise (mm)")
+    for p, (e, mode, rise) in enumerate(out):
+        print(f"  {p + 1:6d}  {e:8.3f}  {mode:11.3f}  {rise * 1000:14.2f}")
+
+
+if __name__ == "__main__":
+    cli = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    cli.add_argument("dx", type=float, nargs="?", default=0.02)
+    cli.add_argument("periods", type=int, nargs="?", default=8)
+    cli.add_argument("amplitude", type=float, nargs="?", default=0.025)
+    cli.add_argument("--dt-max", type=float, default=None)
+    cli.add_argument("--shift-surface", choices=("none", "tangential"), default=None)
+    a = cli.parse_args()
+    main(a.dx, a.periods, a.amplitude, a.dt_max, a.shift_surface)
