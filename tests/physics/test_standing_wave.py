@@ -75,30 +75,40 @@ def standing_wave_simulation(gradient="renormalised", dx=DX, periods=PERIODS,
     return sim, k, peak
 
 
-def standing_wave(gradient):
-    """(t, W(t)/(aω)) of the tank's mode over three periods, sampled every step."""
-    sim, k, peak = standing_wave_simulation(gradient)
-    samples = []
+def mode_amplitude(P, k):
+    """W = Σ w φ / Σ φ² over the fluid particles of P (m/s), φ the mode's shape."""
+    q = P.kind == FLUID
+    phi = np.sinh(k * P.z[q]) / np.sinh(k * DEPTH) * np.cos(k * P.x[q])
+    return float(np.sum(P.w[q] * phi) / np.sum(phi * phi))
+
+
+def run_sampling_every_step(sim, sample):
+    """Run ``sim``, calling ``sample(t, particles)`` after every step; returns the
+    samples as an array, one row a step."""
+    rows = []
     step = sim.stepper.step
 
     def step_and_sample(dt, moving=None):
         out = step(dt, moving)
-        Q = sim.particles
-        q = Q.kind == FLUID
-        phi = np.sinh(k * Q.z[q]) / np.sinh(k * DEPTH) * np.cos(k * Q.x[q])
-        samples.append((sim.t + dt, float(np.sum(Q.w[q] * phi) / np.sum(phi * phi)) / peak))
+        rows.append(sample(sim.t + dt, sim.particles))
         return out
 
     sim.stepper.step = step_and_sample
     sim.run(GaugeRecord())
-    return np.array(samples).T
+    return np.array(rows)
 
 
-def first_harmonic_per_period(t, w):
+def standing_wave(gradient):
+    """(t, W(t)/(aω)) of the tank's mode over three periods, sampled every step."""
+    sim, k, peak = standing_wave_simulation(gradient)
+    return run_sampling_every_step(sim, lambda t, P: (t, mode_amplitude(P, k) / peak)).T
+
+
+def first_harmonic_per_period(t, w, periods=PERIODS):
     """|first harmonic| of w(t) over each whole period (t not uniformly spaced)."""
     omega = 2 * math.pi / PERIOD
     out = []
-    for p in range(PERIODS):
+    for p in range(periods):
         m = (t > p * PERIOD) & (t <= (p + 1) * PERIOD + 1e-9)
         dt = np.diff(np.concatenate([[t[m][0] - (t[m][1] - t[m][0])], t[m]]))
         out.append(abs(np.sum(w[m] * np.exp(-1j * omega * t[m]) * dt)) * 2 / PERIOD)

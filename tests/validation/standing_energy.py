@@ -19,14 +19,14 @@ shifted, `shifting.surface: none`.) Seconds a run at dx = 0.02 m, half a minute 
 """
 
 import argparse
-import math
 
 import numpy as np
 
 from isph.paddle import wavenumber
 from isph.particles import FLUID
-from tests.physics.recording import GaugeRecord
-from tests.physics.test_standing_wave import DEPTH, PERIOD, standing_wave_simulation
+from tests.physics.test_standing_wave import (DEPTH, PERIOD, first_harmonic_per_period,
+                                              mode_amplitude, run_sampling_every_step,
+                                              standing_wave_simulation)
 
 
 def run(dx=0.02, periods=8, amplitude=0.025, dt_max=None, shift_surface=None):
@@ -42,28 +42,19 @@ def run(dx=0.02, periods=8, amplitude=0.025, dt_max=None, shift_surface=None):
     f = P.kind == FLUID
     energy0 = 0.5 * np.sum(P.u[f] ** 2 + P.w[f] ** 2)  # per unit mass; all kinetic
     z0 = np.mean(P.z[f])
-    rows = []
-    step = sim.stepper.step
 
-    def step_and_sample(dt, moving=None):
-        out = step(dt, moving)
-        Q = sim.particles
+    def sample(t, Q):
         q = Q.kind == FLUID
-        phi = np.sinh(k * Q.z[q]) / np.sinh(k * DEPTH) * np.cos(k * Q.x[q])
-        rows.append((sim.t + dt, 0.5 * np.sum(Q.u[q] ** 2 + Q.w[q] ** 2),
-                     np.sum(Q.w[q] * phi) / np.sum(phi * phi) / peak, np.mean(Q.z[q]) - z0))
-        return out
+        return (t, 0.5 * np.sum(Q.u[q] ** 2 + Q.w[q] ** 2), mode_amplitude(Q, k) / peak,
+                np.mean(Q.z[q]) - z0)
 
-    sim.stepper.step = step_and_sample
-    sim.run(GaugeRecord())
-    t, ke, w, rise = np.array(rows).T
-    omega = 2 * math.pi / PERIOD
+    t, ke, w, rise = run_sampling_every_step(sim, sample).T
+    mode = first_harmonic_per_period(t, w, periods)
     out = []
     for p in range(periods):
         m = (t > p * PERIOD) & (t <= (p + 1) * PERIOD + 1e-9)
         dt = np.diff(np.concatenate([[t[m][0] - (t[m][1] - t[m][0])], t[m]]))
-        mode = abs(np.sum(w[m] * np.exp(-1j * omega * t[m]) * dt)) * 2 / PERIOD
-        out.append((2 * np.sum(ke[m] * dt) / PERIOD / energy0, mode, float(np.mean(rise[m]))))
+        out.append((2 * np.sum(ke[m] * dt) / PERIOD / energy0, mode[p], float(np.mean(rise[m]))))
     return np.array(out), sim.stepper.wall_hits
 
 
