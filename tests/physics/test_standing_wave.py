@@ -104,13 +104,19 @@ def standing_wave(gradient):
     return run_sampling_every_step(sim, lambda t, P: (t, mode_amplitude(P, k) / peak)).T
 
 
+def periods_of(t, periods=PERIODS):
+    """Per whole period: (mask of the samples t in it, each sample's step), t in s not
+    uniformly spaced, the sample standing for the step that ends at it."""
+    for p in range(periods):
+        m = (t > p * PERIOD) & (t <= (p + 1) * PERIOD + 1e-9)
+        yield m, np.diff(np.concatenate([[t[m][0] - (t[m][1] - t[m][0])], t[m]]))
+
+
 def first_harmonic_per_period(t, w, periods=PERIODS):
     """|first harmonic| of w(t) over each whole period (t not uniformly spaced)."""
     omega = 2 * math.pi / PERIOD
     out = []
-    for p in range(periods):
-        m = (t > p * PERIOD) & (t <= (p + 1) * PERIOD + 1e-9)
-        dt = np.diff(np.concatenate([[t[m][0] - (t[m][1] - t[m][0])], t[m]]))
+    for m, dt in periods_of(t, periods):
         out.append(abs(np.sum(w[m] * np.exp(-1j * omega * t[m]) * dt)) * 2 / PERIOD)
     return np.array(out)
 

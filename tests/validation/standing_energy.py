@@ -25,7 +25,8 @@ import numpy as np
 from isph.paddle import wavenumber
 from isph.particles import FLUID
 from tests.physics.test_standing_wave import (DEPTH, PERIOD, first_harmonic_per_period,
-                                              mode_amplitude, run_sampling_every_step,
+                                              mode_amplitude, periods_of,
+                                              run_sampling_every_step,
                                               standing_wave_simulation)
 
 
@@ -50,12 +51,10 @@ def run(dx=0.02, periods=8, amplitude=0.025, dt_max=None, shift_surface=None):
 
     t, ke, w, rise = run_sampling_every_step(sim, sample).T
     mode = first_harmonic_per_period(t, w, periods)
-    out = []
-    for p in range(periods):
-        m = (t > p * PERIOD) & (t <= (p + 1) * PERIOD + 1e-9)
-        dt = np.diff(np.concatenate([[t[m][0] - (t[m][1] - t[m][0])], t[m]]))
-        out.append((2 * np.sum(ke[m] * dt) / PERIOD / energy0, mode[p], float(np.mean(rise[m]))))
-    return np.array(out), sim.stepper.wall_hits
+    energy = [2 * np.sum(ke[m] * dt) / PERIOD / energy0 for m, dt in periods_of(t, periods)]
+    level = [float(np.mean(rise[m])) for m, _ in periods_of(t, periods)]
+    out = np.column_stack([energy, mode, level])
+    return out, sim.stepper.wall_hits
 
 
 def main(dx, periods, amplitude, dt_max, shift_surface):
