@@ -25,12 +25,72 @@ def back_layer_pressure(p, x, z, backing, rho0, gax, gaz):
         p[d] = max(0.0, p[wi] + rho0 * (gax[d] * (x[d] - x[wi]) + gaz[d] * (z[d] - z[wi])))
 
 
+def guard_faces(x, z, wall, front, nx, nz, dx):
+    """The faces the no-penetration guard holds each front wall particle's fluid to.
+
+    ``wall`` flags the fixed wall particles (m positions ``x, z``, smoothed outward
+    normals ``nx, nz``, lattice spacing ``dx``). A front particle on the lattice is tested
+    along the axis directions: a direction is open where no wall particle lies within
+    0.3 dx of the node one spacing along it. With one open direction (a face along an axis,
+    its smoothed normal within 25° of it) the guard takes that axis as the face's normal,
+    so a face particle next to a corner, whose smoothed normal leans towards the corner,
+    holds the fluid to the drawn face and not to a tilted plane through the fluid. With two
+    perpendicular open directions and the other two closed (a convex corner, as a crest's
+    edge, its smoothed normal between them) the guard's region is the corner's quadrant,
+    the intersection of the two faces' half-planes, not the half-plane of the diagonal
+    normal, which reaches out of the solid in front of both faces. Every other front
+    particle (a concave corner, a wall fitted to a slope, the paddle) keeps its normal.
+
+    Returns (e1x, e1z, e2x, e2z, corner), arrays over all particles: the guard's normal(s)
+    and True for a convex corner (e2 is its second face; elsewhere e2 = e1).
+    """
+    from scipy.spatial import cKDTree
+
+    n = x.shape[0]
+    e1x, e1z = nx.astype(float).copy(), nz.astype(float).copy()
+    e2x, e2z = e1x.copy(), e1z.copy()
+    corner = np.zeros(n, bool)
+    walls = np.flatnonzero(wall)
+    fronts = np.flatnonzero(wall & front)
+    if fronts.size == 0:
+        return e1x, e1z, e2x, e2z, corner
+    tree = cKDTree(np.column_stack([x[walls], z[walls]]))
+    axes = np.array([[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]])
+    fx, fz = x[fronts], z[fronts]
+    open_ = np.zeros((fronts.size, 4), bool)
+    for k, (ax, az) in enumerate(axes):
+        dist, _ = tree.query(np.column_stack([fx + dx * ax, fz + dx * az]))
+        open_[:, k] = dist > 0.3 * dx
+    count = open_.sum(axis=1)
+    fnx, fnz = nx[fronts], nz[fronts]
+    for i in np.flatnonzero(count == 1):
+        ax, az = axes[np.argmax(open_[i])]
+        if fnx[i] * ax + fnz[i] * az > np.cos(np.radians(25.0)):
+            e1x[fronts[i]] = e2x[fronts[i]] = ax
+            e1z[fronts[i]] = e2z[fronts[i]] = az
+    for i in np.flatnonzero(count == 2):
+        ox = np.flatnonzero(open_[i, :2])
+        oz = np.flatnonzero(open_[i, 2:])
+        if ox.size != 1 or oz.size != 1:
+            continue  # two opposite open directions: a one-node-thin wall, not a corner
+        ax, az = axes[ox[0]][0], axes[2 + oz[0]][1]
+        if fnx[i] * ax > 0.3 and fnz[i] * az > 0.3:
+            b = fronts[i]
+            e1x[b], e1z[b], e2x[b], e2z[b] = ax, 0.0, 0.0, az
+            corner[b] = True
+    return e1x, e1z, e2x, e2z, corner
+
+
 @njit(cache=True, parallel=True)
-def no_penetration(x, z, u, w, fluid, front, nx, nz, u_wall, w_wall, start, index, gap):
+def no_penetration(x, z, u, w, fluid, front, e1x, e1z, e2x, e2z, corner, u_wall, w_wall,
+                   start, index, gap):
     """Last-resort guard at solid faces, in place: a fluid particle closer than ``gap``
-    (m) to the plane of a front wall particle b (along b's outward normal n_b) is put
-    back at that distance, and its velocity towards the wall relative to the wall is
-    removed. Returns, per particle, 1 where it was corrected and 0 elsewhere.
+    (m) to the face of a front wall particle b (along the face's outward normal e1_b,
+    `guard_faces`) is put back at that distance, and its velocity towards the wall
+    relative to the wall is removed. At a convex corner (``corner[b]``) a particle is
+    closer than ``gap`` to both faces (e1_b and e2_b) to be caught, and it is put back
+    through the nearer one. Returns, per particle, 1 where it was corrected and 0
+    elsewhere.
 
     The pressure keeps fluid off the walls; this only catches what the pressure misses
     at coarse resolution and high speed (spray striking a wall), so that no particle
@@ -45,24 +105,37 @@ def no_penetration(x, z, u, w, fluid, front, nx, nz, u_wall, w_wall, start, inde
             b = index[k]
             if not front[b]:
                 continue
-            d = (x[a] - x[b]) * nx[b] + (z[a] - z[b]) * nz[b]
-            # only the face the particle is at: not one it lies more than a spacing
-            # behind (the other face of a thin wall, whose front layer is within reach)
-            if d < -2.0 * gap:
-                continue
-            # only walls the particle faces: it lies within one spacing of b sideways
-            tx = (x[a] - x[b]) - d * nx[b]
-            tz = (z[a] - z[b]) - d * nz[b]
-            if tx * tx + tz * tz > gap * gap * 4.0:
-                continue
-            if d < gap:
-                x[a] += (gap - d) * nx[b]
-                z[a] += (gap - d) * nz[b]
-                vn = (u[a] - u_wall[b]) * nx[b] + (w[a] - w_wall[b]) * nz[b]
-                if vn < 0.0:
-                    u[a] -= vn * nx[b]
-                    w[a] -= vn * nz[b]
-                hit[a] = 1
+            rx = x[a] - x[b]
+            rz = z[a] - z[b]
+            d = rx * e1x[b] + rz * e1z[b]
+            if corner[b]:
+                d2 = rx * e2x[b] + rz * e2z[b]
+                # in the corner's quadrant, within a spacing of its node
+                if d >= gap or d2 >= gap or d < -2.0 * gap or d2 < -2.0 * gap:
+                    continue
+                if d2 > d:  # the nearer face is the second one
+                    d = d2
+                    mx, mz = e2x[b], e2z[b]
+                else:
+                    mx, mz = e1x[b], e1z[b]
+            else:
+                # only the face the particle is at: not one it lies more than a spacing
+                # behind (the other face of a thin wall, whose front layer is within reach)
+                if d < -2.0 * gap or d >= gap:
+                    continue
+                # only walls the particle faces: it lies within one spacing of b sideways
+                tx = rx - d * e1x[b]
+                tz = rz - d * e1z[b]
+                if tx * tx + tz * tz > gap * gap * 4.0:
+                    continue
+                mx, mz = e1x[b], e1z[b]
+            x[a] += (gap - d) * mx
+            z[a] += (gap - d) * mz
+            vn = (u[a] - u_wall[b]) * mx + (w[a] - w_wall[b]) * mz
+            if vn < 0.0:
+                u[a] -= vn * mx
+                w[a] -= vn * mz
+            hit[a] = 1
     return hit
 
 

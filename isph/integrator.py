@@ -35,7 +35,7 @@ from numba import njit, prange
 from . import boundaries, free_surface, operators, pressure_poisson
 from .kernels import SUPPORT
 from .neighbours import kernel_pairs
-from .particles import FLUID
+from .particles import FLUID, WALL
 from .physics import collision, porous, shifting, turbulence, viscosity
 
 # side of the two-level PPE preconditioner's coarse cells, in particle spacings: on the
@@ -141,6 +141,11 @@ class ProjectionStep:
         self.wall_hits = 0  # corrections made by the no-penetration guard (particle-steps)
         # by particle id: corrected at least once (how many particles the guard concerns)
         self.wall_guarded = np.zeros(particles.n_total, bool)
+        # the guard's faces per fixed wall particle (walls come first and never move, so
+        # their indices hold while fluid is added and removed); the paddle keeps its normal
+        self.guard_faces = boundaries.guard_faces(
+            particles.x, particles.z, particles.kind == WALL, particles.ppe_wall,
+            particles.nx, particles.nz, self.dx)
         self.refresh_density()
 
     def particles_removed(self, keep):
@@ -375,8 +380,8 @@ class ProjectionStep:
 
         t0 = time.perf_counter()
         hit = boundaries.no_penetration(
-            x_new, z_new, u_new, w_new, fluid, P.ppe_wall, P.nx, P.nz, u_new, w_new, start, index,
-            0.5 * self.dx)
+            x_new, z_new, u_new, w_new, fluid, P.ppe_wall, *self.guard_faces, u_new, w_new,
+            start, index, 0.5 * self.dx)
         guarded = hit > 0
         self.wall_hits += int(np.count_nonzero(guarded))
         self.wall_guarded[P.ids[guarded]] = True

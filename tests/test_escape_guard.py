@@ -114,3 +114,61 @@ def test_the_no_penetration_guard_counts_corrections_and_particles(tank_scene):
     j = int(np.flatnonzero(P.ids == pid)[0])
     assert P.z[j] >= -1e-9  # at or outside the guard's plane: the face, dx/2 off the
     # first layer of wall particles
+
+
+def _guard_at_block(points, velocities, tank_scene):
+    """The no-penetration guard of a tank holding `BLOCK` applied once to fluid particles
+    at ``points`` (m) with ``velocities`` (m/s), every front wall particle their neighbour;
+    returns (positions, velocities, hits) after it and the guard's faces."""
+    sim = sim_with(tank_scene)
+    P = sim.particles
+    walls = np.flatnonzero(P.kind != FLUID)
+    faces = boundaries.guard_faces(P.x[walls], P.z[walls], P.kind[walls] != FLUID,
+                                   P.ppe_wall[walls], P.nx[walls], P.nz[walls], DX)
+    pts = np.asarray(points, float)
+    vel = np.asarray(velocities, float)
+    m, nw = len(pts), walls.size
+    x = np.concatenate([P.x[walls], pts[:, 0]])
+    z = np.concatenate([P.z[walls], pts[:, 1]])
+    u = np.concatenate([np.zeros(nw), vel[:, 0]])
+    w = np.concatenate([np.zeros(nw), vel[:, 1]])
+    fluid = np.concatenate([np.zeros(nw, bool), np.ones(m, bool)])
+    front = np.concatenate([P.ppe_wall[walls], np.zeros(m, bool)])
+    pad = [np.concatenate([f, np.zeros(m, f.dtype)]) for f in faces]
+    fronts = np.flatnonzero(front)
+    start = np.concatenate([np.zeros(nw + 1, np.int64),
+                            (np.arange(1, m + 1) * fronts.size).astype(np.int64)])
+    index = np.tile(fronts, m).astype(np.int64)
+    hit = boundaries.no_penetration(x, z, u, w, fluid, front, *pad, np.zeros(nw + m),
+                                    np.zeros(nw + m), start, index, 0.5 * DX)
+    return np.column_stack([x[nw:], z[nw:]]), np.column_stack([u[nw:], w[nw:]]), hit[nw:], \
+        (faces, P.x[walls], P.z[walls])
+
+
+def test_the_guard_holds_fluid_to_the_drawn_faces_at_a_convex_corner(tank_scene):
+    """`BLOCK`'s top seaward corner is (0.30, 0.10); its corner wall particle, at
+    (0.31, 0.09), has the diagonal smoothed normal. The guard takes the corner's quadrant,
+    not that normal's half-plane, which reaches out of the block in front of both faces:
+    fluid 2 mm in front of the face and 3 mm above the crest is left alone (the half-plane
+    caught both), and fluid inside the corner's cell is put back through the nearer face,
+    with only its velocity into that face removed."""
+    pts = [(0.298, 0.086),   # 2 mm in front of the face, 14 mm below the crest
+           (0.310, 0.103),   # 3 mm above the crest, 10 mm behind the corner
+           (0.304, 0.094),   # 4 mm inside the face, 6 mm below the crest
+           (0.306, 0.097)]   # 3 mm inside the crest, 6 mm inside the face
+    vel = [(0.5, 0.2), (0.3, -0.4), (0.5, 0.2), (0.1, -0.3)]
+    pos, v, hit, (faces, wx, wz) = _guard_at_block(pts, vel, tank_scene)
+    e1x, e1z, e2x, e2z, corner = faces
+    c = np.flatnonzero(np.hypot(wx - 0.31, wz - 0.09) < 1e-9)[0]
+    assert corner[c] and (e1x[c], e1z[c], e2x[c], e2z[c]) == (-1.0, 0.0, 0.0, 1.0)
+    f = np.flatnonzero(np.hypot(wx - 0.31, wz - 0.07) < 1e-9)[0]  # the face below it
+    assert not corner[f] and (e1x[f], e1z[f]) == (-1.0, 0.0)
+    # the block has two convex corners in the fluid, the tank's walls two at their tops
+    assert np.count_nonzero(corner) == 4
+    assert hit.tolist() == [0, 0, 1, 1]
+    np.testing.assert_allclose(pos[:2], pts[:2], atol=1e-15)
+    np.testing.assert_allclose(v[:2], vel[:2], atol=1e-15)
+    np.testing.assert_allclose(pos[2], (0.300, 0.094), atol=1e-12)  # out through the face
+    np.testing.assert_allclose(v[2], (0.0, 0.2), atol=1e-12)
+    np.testing.assert_allclose(pos[3], (0.306, 0.100), atol=1e-12)  # out through the crest
+    np.testing.assert_allclose(v[3], (0.1, 0.0), atol=1e-12)

@@ -41,9 +41,9 @@ def run(design, duration, dx=None):
     guard = boundaries.no_penetration
     rows = []  # per step: (t, id, x, z, push_x, push_z, on the free surface) per correction
 
-    def observed(x, z, u, w, fluid, front, nx, nz, u_wall, w_wall, start, index, gap):
+    def observed(x, z, u, w, *rest):
         x0, z0 = x.copy(), z.copy()
-        hit = guard(x, z, u, w, fluid, front, nx, nz, u_wall, w_wall, start, index, gap)
+        hit = guard(x, z, u, w, *rest)
         a = np.flatnonzero(hit)
         # the step's free-surface flags are set after the guard: these are the last step's
         free = sim.stepper.free[a].astype(float)
