@@ -29,10 +29,11 @@ breakwater:
   drag_coefficient: 1.25     # C_D of eq 5, the paper's value
   drag_length: 0.01          # L of eq 5 (m): the paper's DX where C_D was set, fixed for every dx
   porosity: 0.5              # the experiment's; does not enter eq 5
-# the paper's wave: regular, T = 1.4 s, H = 0.105 m (Ursell number 21: second-order
-# paddle motion, the default above 5), absorbing piston paddle
+# the paper's wave: regular, T = 1.4 s, H = 0.105 m (Ursell number 21), absorbing piston
+# paddle moved as Fenton's stream-function wave (with the tangential surface below, the
+# incident wave at the toe within 5 % of Fenton's at dx = 0.01 m; docs/validation.md)
 paddle: {x: -5.12, height: 0.105, period: 1.4, depth: 0.28, ramp_periods: 2, absorbing: true,
-         order: 2}
+         order: stream_function}
 gauges:
   - {name: g-4.0, x: -4.0, group: level}   # the mean water level, far from the structure
   - {name: g-2.0, x: -2.0}
@@ -55,3 +56,6 @@ physics: {turbulence: sps, smagorinsky: 0.1}
 # surface particles closer than half a spacing stop approaching each other, and stop
 # approaching a solid within half a spacing of its face (docs/method.md, free surface)
 free_surface: {collision_distance: 0.5, wall_collision_distance: 0.5}
+# surface particles shifted along the surface only (Lind et al. 2012), so that the wave
+# is not lost along the flume (docs/method.md, free surface)
+shifting: {surface: tangential}
