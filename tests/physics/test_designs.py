@@ -42,6 +42,16 @@ def designs_collisions():
     return dict(first)
 
 
+def designs_shifting():
+    """The ``shifting`` section the design files declare (the three must agree)."""
+    found = {name: yaml.safe_load((DESIGN_DIR / f"{name}.yaml").read_text()).get("shifting", {})
+             for name in DESIGNS}
+    first = found[DESIGNS[0]]
+    if any(v != first for v in found.values()):
+        raise ValueError(f"the designs declare different shifting: {found}")
+    return dict(first)
+
+
 def shortened(name):
     d = yaml.safe_load((DESIGN_DIR / f"{name}.yaml").read_text())
     d.update(dx=0.02, duration=8.0, output_interval=8.0)

@@ -14,7 +14,7 @@ penetration guard's corrections.
         [--runs N] [--surface]
 
 (defaults 0.02 m, 8 periods, 0.01 m; ``designs``: with the collisions of surface particles,
-with each other and with the walls, as the designs' files declare them; ``pairs``: with
+with each other and with the walls, and the shifting, as the designs' files declare them; ``pairs``: with
 those between surface particles only; ``--runs N``: N runs with amplitudes spread over
 0.8–1.2 times the given one, and the number per run that leaves at a wall with its 95 %
 interval; ``--surface``: with `shifting.surface: tangential` and
@@ -29,7 +29,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from isph.particles import FLUID
-from tests.physics.test_designs import designs_collisions
+from tests.physics.test_designs import designs_collisions, designs_shifting
 from tests.physics.test_standing_wave import standing_wave_simulation
 
 DETACHED = 1.5  # nearest fluid neighbour farther than this many spacings: off the surface
@@ -87,14 +87,14 @@ def main(dx=0.02, periods=8, amplitude=0.01, collisions=None, surface=False):
 
 
 def sections(collisions, surface=False):
-    """The ``free_surface`` and ``shifting`` sections: the collisions for ``designs``,
-    ``pairs`` or none (None); with ``surface``, surface particles shifted along the
-    surface and negative pressures next to it set to zero."""
+    """The ``free_surface`` and ``shifting`` sections: the collisions for ``designs``
+    (and the designs' shifting), ``pairs`` or none (None); with ``surface``, surface
+    particles shifted along the surface and negative pressures next to it set to zero."""
     designs = designs_collisions()
     free_surface = dict({"designs": designs,
                          "pairs": {"collision_distance": designs["collision_distance"]}
                          }.get(collisions) or {})
-    shifting = {}
+    shifting = designs_shifting() if collisions == "designs" else {}
     if surface:
         free_surface["clip_negative_pressure"] = True
         shifting["surface"] = "tangential"
