@@ -63,21 +63,21 @@ def guard_faces(x, z, wall, front, nx, nz, dx):
         open_[:, k] = dist > 0.3 * dx
     count = open_.sum(axis=1)
     fnx, fnz = nx[fronts], nz[fronts]
-    for i in np.flatnonzero(count == 1):
-        ax, az = axes[np.argmax(open_[i])]
-        if fnx[i] * ax + fnz[i] * az > np.cos(np.radians(25.0)):
-            e1x[fronts[i]] = e2x[fronts[i]] = ax
-            e1z[fronts[i]] = e2z[fronts[i]] = az
-    for i in np.flatnonzero(count == 2):
-        ox = np.flatnonzero(open_[i, :2])
-        oz = np.flatnonzero(open_[i, 2:])
-        if ox.size != 1 or oz.size != 1:
-            continue  # two opposite open directions: a one-node-thin wall, not a corner
-        ax, az = axes[ox[0]][0], axes[2 + oz[0]][1]
-        if fnx[i] * ax > 0.3 and fnz[i] * az > 0.3:
-            b = fronts[i]
-            e1x[b], e1z[b], e2x[b], e2z[b] = ax, 0.0, 0.0, az
-            corner[b] = True
+    # one open direction, the smoothed normal within 25° of it: a face along that axis
+    k = np.argmax(open_, axis=1)
+    face = (count == 1) & (fnx * axes[k, 0] + fnz * axes[k, 1] > np.cos(np.radians(25.0)))
+    b = fronts[face]
+    e1x[b] = e2x[b] = axes[k[face], 0]
+    e1z[b] = e2z[b] = axes[k[face], 1]
+    # one open x direction and one open z direction (not two opposite ones, a one-node-thin
+    # wall), the smoothed normal between them: a convex corner
+    sx = np.where(open_[:, 0], 1.0, -1.0)
+    sz = np.where(open_[:, 2], 1.0, -1.0)
+    convex = ((count == 2) & (open_[:, 0] != open_[:, 1]) & (open_[:, 2] != open_[:, 3])
+              & (fnx * sx > 0.3) & (fnz * sz > 0.3))
+    b = fronts[convex]
+    e1x[b], e1z[b], e2x[b], e2z[b] = sx[convex], 0.0, 0.0, sz[convex]
+    corner[b] = True
     return e1x, e1z, e2x, e2z, corner
 
 

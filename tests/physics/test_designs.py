@@ -29,27 +29,24 @@ PADDLE_X = -2.6
 DESIGNS = ("porous", "vertical", "sloping")
 
 
+def designs_section(section, keys=None):
+    """The scene section ``section`` (only ``keys`` of it, if given) as the three design
+    files declare it; they must agree, so that a validation run "as the designs" is one
+    setting."""
+    found = {}
+    for name in DESIGNS:
+        declared = yaml.safe_load((DESIGN_DIR / f"{name}.yaml").read_text()).get(section, {})
+        found[name] = {k: declared[k] for k in keys} if keys else dict(declared)
+    first = found[DESIGNS[0]]
+    if any(v != first for v in found.values()):
+        raise ValueError(f"the designs declare different {section}: {found}")
+    return dict(first)
+
+
 def designs_collisions():
     """The collisions of surface particles, with each other and with the walls, as the
-    design files declare them (their ``free_surface`` distances; the three files must
-    agree, so that a validation run "as the designs" is one setting)."""
-    keys = ("collision_distance", "wall_collision_distance")
-    found = {name: {k: yaml.safe_load((DESIGN_DIR / f"{name}.yaml").read_text())
-                    ["free_surface"][k] for k in keys} for name in DESIGNS}
-    first = found[DESIGNS[0]]
-    if any(v != first for v in found.values()):
-        raise ValueError(f"the designs declare different collisions: {found}")
-    return dict(first)
-
-
-def designs_shifting():
-    """The ``shifting`` section the design files declare (the three must agree)."""
-    found = {name: yaml.safe_load((DESIGN_DIR / f"{name}.yaml").read_text()).get("shifting", {})
-             for name in DESIGNS}
-    first = found[DESIGNS[0]]
-    if any(v != first for v in found.values()):
-        raise ValueError(f"the designs declare different shifting: {found}")
-    return dict(first)
+    design files declare them (their ``free_surface`` distances)."""
+    return designs_section("free_surface", ("collision_distance", "wall_collision_distance"))
 
 
 def shortened(name):

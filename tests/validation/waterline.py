@@ -29,7 +29,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from isph.particles import FLUID
-from tests.physics.test_designs import designs_collisions, designs_shifting
+from tests.physics.test_designs import designs_collisions, designs_section
 from tests.physics.test_standing_wave import standing_wave_simulation
 
 DETACHED = 1.5  # nearest fluid neighbour farther than this many spacings: off the surface
@@ -94,7 +94,7 @@ def sections(collisions, surface=False):
     free_surface = dict({"designs": designs,
                          "pairs": {"collision_distance": designs["collision_distance"]}
                          }.get(collisions) or {})
-    shifting = designs_shifting() if collisions == "designs" else {}
+    shifting = designs_section("shifting") if collisions == "designs" else {}
     if surface:
         free_surface["clip_negative_pressure"] = True
         shifting["surface"] = "tangential"
