@@ -276,8 +276,9 @@ class ProjectionStep:
         div_r = self._position_divergence(xs, zs, fluid, pairs)
         free = free_surface.detect(div_r, rho_star, self.rho0, self.div_threshold,
                                    self.rho_threshold)
-        at_surface = free_surface.walls_at_surface_level(~fluid, free & fluid, zs, P.nz, start,
-                                                         index, 0.5 * self.dx)
+        at_surface = free_surface.walls_at_surface_level(
+            ~fluid, free & fluid, zs, P.nz, start, index,
+            free_surface.WATERLINE_TOLERANCE * self.dx)
         free |= at_surface
         wall_front = P.ppe_wall & has_neighbour(fluid, start, index)
         unknown = ~free & (fluid | wall_front)

@@ -69,10 +69,19 @@ def test_a_waterline_is_on_a_wall_that_stands_not_on_a_bed():
     x, z, fluid, nz, pairs = waterline()
     free = fluid & np.isclose(z, 0.27)  # the top row is the surface
     at = free_surface.walls_at_surface_level(~fluid, free, z, nz, pairs.start, pairs.index,
-                                             0.5 * DX)
+                                             free_surface.WATERLINE_TOLERANCE * DX)
     front = ~fluid & np.isclose(x, -0.01)
-    # level with the surface row (0.27) and a spacing above, within its kernel's reach
-    assert np.all(at[front & (z > 0.26) & (z < 0.30)]) and not np.any(at[front & (z < 0.24)])
+    # level with the surface row (0.27) and a spacing above, within its kernel's reach;
+    # the wall beside the second row (0.25) and below stays wet
+    assert np.all(at[front & (z > 0.26) & (z < 0.30)]) and not np.any(at[front & (z < 0.26)])
+    # the surface row risen by 0.6 dx, off the lattice: the wall at its old level, now
+    # 0.6 dx below it, is at the waterline (with half a spacing it was wet), the one a
+    # spacing lower is not
+    risen = free_surface.walls_at_surface_level(~fluid, free, np.where(free, z + 0.6 * DX, z),
+                                                nz, pairs.start, pairs.index,
+                                                free_surface.WATERLINE_TOLERANCE * DX)
+    assert np.all(risen[front & (z > 0.26) & (z < 0.30)])
+    assert not np.any(risen[front & (z < 0.26)])
     # a bed: three layers under a film, the film sunk to the bed's face (z = 0)
     bx, bz = np.meshgrid(np.arange(0.0, 0.4, DX), [-0.05, -0.03, -0.01])
     fx = np.arange(0.0, 0.4, DX)
@@ -82,11 +91,12 @@ def test_a_waterline_is_on_a_wall_that_stands_not_on_a_bed():
     pairs = kernel_pairs(x, z, np.ones(x.size, bool), 2 * H, H)
     up = np.where(fluid, 0.0, 1.0)
     bed = free_surface.walls_at_surface_level(~fluid, fluid, z, up, pairs.start,
-                                              pairs.index, 0.5 * DX)
+                                              pairs.index, free_surface.WATERLINE_TOLERANCE * DX)
     assert not np.any(bed)
     # the same layers taken for a wall that stands (normals sideways) would be atmospheric
     side = free_surface.walls_at_surface_level(~fluid, fluid, z, np.zeros(x.size),
-                                               pairs.start, pairs.index, 0.5 * DX)
+                                               pairs.start, pairs.index,
+                                               free_surface.WATERLINE_TOLERANCE * DX)
     assert np.all(side[~fluid & np.isclose(z, -0.01)])
 
 
