@@ -29,9 +29,9 @@ BED_NZ = 0.766
 
 # how far below a free-surface fluid particle a wall particle beside it still stands at
 # the waterline (`walls_at_surface_level`), in particle spacings. Over 8 periods of the
-# standing wave with the designs' options, 27 runs at dx = 0.02 m and 9 at 0.01 m, no
+# standing wave with the designs' options, 27 runs each at dx = 0.02 and 0.01 m, no
 # particle left the surface at a wall with 0.75 where 0.5 let 26 leave at 0.02 m
-# (`python -m tests.validation.waterline 0.02 8 A designs --runs 9`, A = 0.007, 0.01,
+# (`python -m tests.validation.waterline DX 8 A designs --runs 9`, A = 0.007, 0.01,
 # 0.013; docs/validation.md, standing wave). Below 1: a wall particle level with the
 # second row of a lattice, one spacing down, stays wet.
 WATERLINE_TOLERANCE = 0.75
@@ -41,8 +41,8 @@ WATERLINE_TOLERANCE = 0.75
 def walls_at_surface_level(is_wall, fluid_free, z, nz, start, index, tolerance):
     """True for wall particles level with or above a neighbouring free-surface fluid
     particle (z_wall ≥ z_surface − tolerance, m; the solver's is `WATERLINE_TOLERANCE`
-    spacings): at the waterline of a wall the pressure
-    is atmospheric, and a wall pressure there would push the surface off the wall.
+    spacings): at the waterline of a wall the pressure is atmospheric, and a wall
+    pressure there would push the surface off the wall.
     A face that looks up (outward normal n_z > `BED_NZ`: a bed, a crest, a slope of up to
     about 40°) has no waterline: water on it lies on top of it, a film or a run-up
     tongue, and the wall's pressure is what holds that water up."""

@@ -91,7 +91,8 @@ def test_a_waterline_is_on_a_wall_that_stands_not_on_a_bed():
     pairs = kernel_pairs(x, z, np.ones(x.size, bool), 2 * H, H)
     up = np.where(fluid, 0.0, 1.0)
     bed = free_surface.walls_at_surface_level(~fluid, fluid, z, up, pairs.start,
-                                              pairs.index, free_surface.WATERLINE_TOLERANCE * DX)
+                                              pairs.index,
+                                              free_surface.WATERLINE_TOLERANCE * DX)
     assert not np.any(bed)
     # the same layers taken for a wall that stands (normals sideways) would be atmospheric
     side = free_surface.walls_at_surface_level(~fluid, fluid, z, np.zeros(x.size),

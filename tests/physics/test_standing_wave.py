@@ -24,10 +24,11 @@ Run longer and steeper (a = 0.024–0.026 m, ka = 0.12, eight periods, dx = 0.01
 keeps its energy only where the surface particles are shifted along the surface
 (`shifting.surface: tangential`): a standing wave's kinetic energy averaged over a period is
 half its energy E0 (all kinetic at t = 0), and over three runs 2⟨KE⟩/E0 stays within
-0.982–1.058 and W within 0.955–0.997 of aω. With the surface particles not shifted (`none`, the default) the
-surface's disorder, started at the walls' waterline, turns into motion: 2⟨KE⟩/E0 reaches
-1.75 and W falls to 0.82 in the same run (4.9 and 0.82 at dx = 0.02 m;
-`python -m tests.validation.standing_energy`, docs/validation.md).
+0.982–1.058 and W within 0.955–0.997 of aω. With the surface particles not shifted
+(`none`, the default) the surface's disorder, started at the walls' waterline, turns into
+motion: 2⟨KE⟩/E0 reaches 1.75 and W falls to 0.82 in the run at a = 0.025 m (4.9 and 0.82
+at dx = 0.02 m; `python -m tests.validation.standing_energy`, docs/validation.md; measured
+with the waterline's earlier tolerance of 0.5 dx).
 """
 
 import math
@@ -167,10 +168,11 @@ def test_no_particle_leaves_the_surface_at_a_wall():
     collisions and shifting. No fluid particle within 3 dx of either wall ever has its
     nearest fluid neighbour farther than 1.5 dx, and the wall guard never acts. With the
     waterline's tolerance at half a spacing, as it was, four particles left the surface at
-    the wall in this run, from 5.3 s: the top particle beside the wall, at P = 0, was
-    driven up the wall at 1–3 g by the particle under it, whose pressure the wall beside
-    it, wet from 0.5 dx below the surface, held at 2–4 times hydrostatic (the rate over
-    many runs: `python -m tests.validation.waterline 0.02 8 0.01 designs --runs 9`)."""
+    the wall in this run, from 5.3 s. The one followed in docs/validation.md, at 7.1 s:
+    the top particle beside the wall, at P = 0, was pushed up the wall by the particle
+    under it (at 1.6–4.2 times hydrostatic), at 0.5 g and then, once the wall beside it
+    was more than 0.5 dx below it and solved as wet, at up to 3 g (the rate over many
+    runs: `python -m tests.validation.waterline 0.02 8 0.01 designs --runs 9`)."""
     from tests.validation.waterline import run, sections
     free_surface, shifting = sections("designs")
     sim, _, found = run(0.02, 8, 0.009, free_surface, shifting)
