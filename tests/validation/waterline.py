@@ -14,10 +14,10 @@ penetration guard's corrections.
         [--runs N] [--surface]
 
 (defaults 0.02 m, 8 periods, 0.01 m; ``designs``: with the collisions of surface particles,
-with each other and with the walls, and the shifting, as the designs' files declare them; ``pairs``: with
-those between surface particles only; ``--runs N``: N runs with amplitudes spread over
-0.8–1.2 times the given one, and the number per run that leaves at a wall with its 95 %
-interval; ``--surface``: with `shifting.surface: tangential` and
+with each other and with the walls, and the shifting, as the designs' files declare them;
+``pairs``: with those between surface particles only; ``--runs N``: N runs with amplitudes
+spread over 0.8–1.2 times the given one, and the number per run that leaves at a wall
+with its 95 % interval; ``--surface``: with `shifting.surface: tangential` and
 `free_surface.clip_negative_pressure: true`). Under a minute a run at dx = 0.02 and
 0.01 m alike (one thread, numba's cache warm). The numbers: docs/validation.md, standing
 wave.
