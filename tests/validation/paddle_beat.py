@@ -9,15 +9,17 @@ about 1.3 m/s), and up to five periods the wave reflected at the far wall is not
 any gauge (its front, at √(gd) = 1.66 m/s, is back at the last one at 14.8 s). Prints,
 per gauge, the crest-to-trough height H (the mean of single periods', and that of the
 mean period, whose samples are averaged over the periods, so that the particles' noise
-at a gauge does not raise it), the crest, the trough and the first-harmonic height, and
-Fenton's values, the spread over the gauges, (max − min)/mean, of both heights and
-of the first harmonic, and the second harmonic split into the part bound to the wave and
-the free wave the paddle shed (`isph.analysis.waves.second_harmonic_split`), and the
-first harmonic's loss per metre along the gauges.
+at a gauge does not raise it), the crest, the trough, the first-harmonic height and the
+second harmonic's amplitude (which the beat moves), and Fenton's values; the spread over
+the gauges, (max − min)/mean, of both heights and of the first harmonic, that of the mean
+period's H at the first, middle and last gauge, the second harmonic split into the part
+bound to the wave and the free wave the paddle shed
+(`isph.analysis.waves.second_harmonic_split`), and the first harmonic's loss per metre
+along the gauges.
 
     python -m tests.validation.paddle_beat ORDER [dx] [window_start_s] [--save FILE.npz]
         [--surface] [--periods N] [--length L] [--span S] [--gauges N] [--dt-max DT]
-        [--shift-surface none|tangential]
+        [--shift-surface none|tangential] [--designs] [--seeds S …]
 
 (ORDER 1, 2 or stream_function; dx default 0.02 m; ``--save`` keeps the gauges' records,
 t and η;
@@ -28,7 +30,10 @@ given, ``--span`` the gauges' span from x = 1 m, one beat length unless given,
 ``--gauges`` their number, 7 unless given: a window must end before the far wall's
 reflection, whose front travels at √(gd), is back at the last gauge; ``--dt-max`` the
 largest time step, s, the scene's default 2 ms unless given; ``--shift-surface``
-`shifting.surface` alone, without ``--surface``'s collisions and clipping.)
+`shifting.surface` alone, without ``--surface``'s collisions and clipping;
+``--designs``: the ``free_surface`` and ``shifting`` sections as the design files declare
+them; ``--seeds``: one run a seed, the lattice perturbed as a repeat's (scene key
+``seed``), and the spread at 0, ½ and 1 span over the runs with its interval.)
 """
 
 import argparse
@@ -38,6 +43,7 @@ import numpy as np
 
 from isph import scene as scene_mod
 from isph.analysis import waves
+from isph.analysis.reflection import complex_amplitude
 from isph.paddle import STREAM_FUNCTION, wavenumber
 from isph.simulation import Simulation
 from tests.physics.recording import GaugeRecord
@@ -53,9 +59,14 @@ def beat_length(ref):
 
 
 def flume(order, dx, gauges_x, duration, surface=False, length=LENGTH, dt_max=None,
-          shift_surface=None):
+          shift_surface=None, designs=False, seed=None):
     t3 = 3 * dx
     extra = {} if dt_max is None else {"time_step": {"dt_max": dt_max}}
+    if seed is not None:
+        extra["seed"] = seed
+    if designs:
+        from tests.validation.waterline import sections
+        extra.update(zip(("free_surface", "shifting"), sections("designs")))
     if surface:
         from tests.validation.waterline import sections
         extra.update(zip(("free_surface", "shifting"), sections("designs", surface=True)))
@@ -80,22 +91,46 @@ def spread(values):
 
 
 def main(order, dx=0.02, start=7.0, save=None, surface=False, periods=3, length=None,
-         span=None, n_gauges=N_GAUGES, dt_max=None, shift_surface=None):
+         span=None, n_gauges=N_GAUGES, dt_max=None, shift_surface=None, designs=False,
+         seeds=(None,)):
+    """One run a seed (None: the lattice as drawn); with more than one, the issue's
+    measure over the runs: the spread of the mean period's H over the gauges at 0, ½ and
+    1 span (n_gauges odd), the free second harmonic over the bound one and the first
+    harmonic, each run's value and their mean with its 95 % interval (Student's t)."""
+    runs = [run(order, dx, start, save, surface, periods, length, span, n_gauges, dt_max,
+                shift_surface, designs, seed) for seed in seeds]
+    if len(runs) > 1:
+        from scipy.stats import t as student
+        print(f"over {len(runs)} runs (seeds {', '.join(map(str, seeds))}):")
+        for key, what in (("three", "spread of the mean period's H at 0, ½, 1 span"),
+                          ("free_ratio", "free / bound second harmonic"),
+                          ("first_harmonic", "first harmonic / Fenton's, gauges' mean")):
+            v = np.array([r[key] for r in runs])
+            half = student.ppf(0.975, len(v) - 1) * v.std(ddof=1) / math.sqrt(len(v))
+            print(f"  {what}: {', '.join(f'{x:.3f}' for x in v)}; mean {v.mean():.3f} "
+                  f"[{v.mean() - half:.3f}, {v.mean() + half:.3f}]")
+
+
+def run(order, dx, start, save, surface, periods, length, span, n_gauges, dt_max,
+        shift_surface, designs, seed):
+    """One flume: prints the gauges' statistics; returns the measures `main` sums up."""
     ref = waves.fenton(H, T, D)
     lb = beat_length(ref)
     span = lb if span is None else span
     xs = [1.0 + i * span / (n_gauges - 1) for i in range(n_gauges)]
     sim = Simulation(flume(order, dx, xs, start + periods * T + 0.2, surface,
-                           length or LENGTH, dt_max, shift_surface), progress=False)
+                           length or LENGTH, dt_max, shift_surface, designs, seed),
+                     progress=False)
     rec = GaugeRecord()
     sim.run(rec)
     if save:
         np.savez(save, t=rec.t, eta=np.stack([rec.eta(i) for i in range(len(xs))]),
                  x=np.array(xs), order=order, dx=dx)
     m = (rec.t >= start - 1e-9) & (rec.t < start + periods * T - 1e-9)
-    print(f"order {order}, dx {dx} m, beat length {lb:.2f} m, window {start}–"
-          f"{start + periods * T:.1f} s; Fenton: H {H:.4f}, crest {ref.crest:+.4f}, trough "
-          f"{ref.trough:+.4f}, first harmonic {ref.first_harmonic:.4f} m")
+    print(f"order {order}, dx {dx} m, seed {seed}, beat length {lb:.2f} m, window "
+          f"{start}–{start + periods * T:.1f} s; Fenton: H {H:.4f}, crest "
+          f"{ref.crest:+.4f}, trough {ref.trough:+.4f}, first harmonic "
+          f"{ref.first_harmonic:.4f} m")
     stats = []
     for i, x in enumerate(xs):
         s = waves.record_statistics(rec.t[m], rec.eta(i)[m], T, still_water_level=D)
@@ -104,11 +139,15 @@ def main(order, dx=0.02, start=7.0, save=None, surface=False, periods=3, length=
               f"mean period's H {s['mean_period_height']:.4f} "
               f"({s['mean_period_height'] / H:.3f}), crest {s['crest']:+.4f}, trough "
               f"{s['trough']:+.4f}, first harmonic {s['first_harmonic']:.4f} "
-              f"({s['first_harmonic'] / ref.first_harmonic:.3f})")
+              f"({s['first_harmonic'] / ref.first_harmonic:.3f}), second harmonic "
+              f"{second_harmonic(rec.t[m], rec.eta(i)[m]):.4f}")
     for what, key in (("H", "height"), ("the mean period's H", "mean_period_height"),
                       ("the first harmonic", "first_harmonic")):
         print(f"  spread of {what} over the gauges (max − min)/mean: "
               f"{spread([s[key] for s in stats]):.3f}")
+    three = [stats[i]["mean_period_height"] for i in (0, n_gauges // 2, n_gauges - 1)]
+    print(f"  spread of the mean period's H at x = {xs[0]:.2f}, {xs[n_gauges // 2]:.2f}, "
+          f"{xs[-1]:.2f} m: {spread(three):.3f}")
     decay, error = first_harmonic_decay(xs, [s["first_harmonic"] for s in stats])
     print(f"  first harmonic's decay along the gauges (fit of ln H₁ on x): {decay:.2%} a "
           f"metre ± {error:.2%} (standard error)")
@@ -120,6 +159,19 @@ def main(order, dx=0.02, start=7.0, save=None, surface=False, periods=3, length=
     print(f"  second harmonic's amplitude over the gauges: bound {bound:.4f} m (Fenton's "
           f"{fenton2:.4f}), free {free:.4f} ± {split['free_error']:.4f} m (standard error; "
           f"rms misfit {split['residual']:.4f} m), free/bound {free / bound:.2f}")
+    return {"three": spread(three), "free_ratio": free / bound,
+            "first_harmonic": float(np.mean([s["first_harmonic"] for s in stats]))
+            / ref.first_harmonic}
+
+
+def second_harmonic(t, eta):
+    """|a(2ω)| (m), the second harmonic's amplitude in a gauge's record over whole periods:
+    the part of the wave the free second harmonic's beat with the bound one moves along
+    the flume."""
+    periods = waves.whole_periods(t, T)
+    used = np.concatenate(periods)
+    filled = np.where(np.isfinite(eta[used]), eta[used], np.nanmean(eta[used]))
+    return float(abs(complex_amplitude(t[used], filled, T / 2.0)))
 
 
 def first_harmonic_decay(xs, heights):
@@ -143,6 +195,8 @@ if __name__ == "__main__":
     cli.add_argument("--gauges", type=int, default=N_GAUGES)
     cli.add_argument("--dt-max", type=float, default=None)
     cli.add_argument("--shift-surface", choices=("none", "tangential"), default=None)
+    cli.add_argument("--designs", action="store_true")
+    cli.add_argument("--seeds", type=int, nargs="+", default=[None])
     a = cli.parse_args()
     main(a.order, a.dx, a.start, a.save, a.surface, a.periods, a.length, a.span, a.gauges,
-         a.dt_max, a.shift_surface)
+         a.dt_max, a.shift_surface, a.designs, a.seeds)
