@@ -109,3 +109,29 @@ def test_the_wall_guard_concerns_few_particles(runs):
         assert meta["wall_guard_particles"] <= 200 * 8.0 / 13.0, (name, meta)
         # one correction is one particle put back in one step
         assert meta["wall_guard_particles"] <= meta["wall_guard_corrections"], (name, meta)
+
+
+@pytest.mark.slow
+def test_the_return_keeps_the_books_in_the_flow(runs):
+    """#16's return (`overtopping.return: recirculate`, the designs' own): water that has
+    landed behind the structure leaves the computation and is pumped back through the
+    paddle face. In each design's run every fluid particle it started with is in the
+    flume, over the domain's edge or in the return pipe (landed and not yet put back):
+    none is lost and none made twice. The water pumped back, the paddle's forward
+    displacement times the depth at its face, is the volume of the particles put back to
+    within one column in front of the paddle, since a column goes in each time the
+    paddle has moved a spacing forward. (Measured 2026-12-24, sloping: 103 particles
+    landed, 71 put back, 0.0317 m³/m pumped against their 0.0284.)"""
+    for name, (_, sim, n_fluid) in runs.items():
+        meta = sim.metadata()
+        assert meta["overtopping_return"] == "recirculate", name
+        in_pipe = meta["particles_landed"] - meta["particles_returned"]
+        assert in_pipe >= 0, (name, meta)
+        assert sim.particles.n_fluid == n_fluid - meta["particles_left_domain"] - in_pipe, (
+            name, meta)
+        assert meta["particles_returned"] > 0, (name, meta)
+        dx = sim.scene.dx
+        paddle = sim.scene.section("paddle")
+        column = dx * (paddle["depth"] + paddle["height"])
+        put_back = meta["particles_returned"] * dx * dx
+        assert abs(meta["returned_volume_m2"] - put_back) <= column, (name, meta)
