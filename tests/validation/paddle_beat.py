@@ -33,7 +33,8 @@ largest time step, s, the scene's default 2 ms unless given; ``--shift-surface``
 `shifting.surface` alone, without ``--surface``'s collisions and clipping;
 ``--designs``: the ``free_surface`` and ``shifting`` sections as the design files declare
 them; ``--seeds``: one run a seed, the lattice perturbed as a repeat's (scene key
-``seed``), and the spread at 0, ½ and 1 span over the runs with its interval.)
+``seed``), and the spread at 0, ½ and 1 span over the runs with its interval; with
+``--save``, one file a seed, FILE-seedS.npz.)
 """
 
 import argparse
@@ -64,11 +65,10 @@ def flume(order, dx, gauges_x, duration, surface=False, length=LENGTH, dt_max=No
     extra = {} if dt_max is None else {"time_step": {"dt_max": dt_max}}
     if seed is not None:
         extra["seed"] = seed
+    from tests.validation.waterline import sections
     if designs:
-        from tests.validation.waterline import sections
         extra.update(zip(("free_surface", "shifting"), sections("designs")))
     if surface:
-        from tests.validation.waterline import sections
         extra.update(zip(("free_surface", "shifting"), sections("designs", surface=True)))
     if shift_surface is not None:
         extra["shifting"] = {**extra.get("shifting", {}), "surface": shift_surface}
@@ -97,8 +97,13 @@ def main(order, dx=0.02, start=7.0, save=None, surface=False, periods=3, length=
     measure over the runs: the spread of the mean period's H over the gauges at 0, ½ and
     1 span (n_gauges odd), the free second harmonic over the bound one and the first
     harmonic, each run's value and their mean with its 95 % interval (Student's t)."""
-    runs = [run(order, dx, start, save, surface, periods, length, span, n_gauges, dt_max,
-                shift_surface, designs, seed) for seed in seeds]
+    def saved(seed):  # one file a seed when there are several
+        if not save or len(seeds) == 1:
+            return save
+        return f"{save.removesuffix('.npz')}-seed{seed}.npz"
+
+    runs = [run(order, dx, start, saved(seed), surface, periods, length, span, n_gauges,
+                dt_max, shift_surface, designs, seed) for seed in seeds]
     if len(runs) > 1:
         from scipy.stats import t as student
         print(f"over {len(runs)} runs (seeds {', '.join(map(str, seeds))}):")
