@@ -44,7 +44,6 @@ import numpy as np
 
 from isph import scene as scene_mod
 from isph.analysis import waves
-from isph.analysis.reflection import complex_amplitude
 from isph.paddle import STREAM_FUNCTION, wavenumber
 from isph.simulation import Simulation
 from tests.physics.recording import GaugeRecord
@@ -172,11 +171,8 @@ def run(order, dx, start, save, surface, periods, length, span, n_gauges, dt_max
 def second_harmonic(t, eta):
     """|a(2ω)| (m), the second harmonic's amplitude in a gauge's record over whole periods:
     the part of the wave the free second harmonic's beat with the bound one moves along
-    the flume."""
-    periods = waves.whole_periods(t, T)
-    used = np.concatenate(periods)
-    filled = np.where(np.isfinite(eta[used]), eta[used], np.nanmean(eta[used]))
-    return float(abs(complex_amplitude(t[used], filled, T / 2.0)))
+    the flume: half the first-harmonic height `waves.record_statistics` reads at T/2."""
+    return waves.record_statistics(t, eta, T / 2.0)["first_harmonic"] / 2.0
 
 
 def first_harmonic_decay(xs, heights):
