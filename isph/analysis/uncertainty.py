@@ -75,6 +75,21 @@ def volume_interval(wave_volumes, n_waves, confidence=CONFIDENCE, n_resamples=N_
     return _bootstrap((v,), window_mean, False, confidence, n_resamples, seed)
 
 
+def unit_interval(n_units, statistic, confidence=CONFIDENCE, n_resamples=N_RESAMPLES,
+                  seed=SEED):
+    """Interval of any ``statistic`` of ``n_units`` units resampled with replacement, at
+    the expanded level as the volumes' (module docstring): ``statistic(indices)`` takes
+    an integer array of unit indices, shape (..., n_units), and gives one value for each
+    row (shape (...)), so that it can gather several records' values of the same units
+    (the same wave periods at several gauges, say) and resample them together."""
+    units = np.arange(n_units, dtype=float)
+
+    def of_indices(sample, axis=-1):
+        return statistic(np.moveaxis(sample, axis, -1).astype(np.int64))
+
+    return _bootstrap((units,), of_indices, False, confidence, n_resamples, seed)
+
+
 def increase(volumes, baseline_volumes):
     """Increase (%) of ΣV over ΣV_baseline: 100 (ΣV / ΣV_baseline − 1); NaN where the
     baseline has no volume."""

@@ -90,6 +90,19 @@ def test_the_interval_is_reproducible():
     assert unc.increase_interval(v, b) == unc.increase_interval(v, b)
 
 
+def test_resampling_unit_indices_is_resampling_the_units():
+    # the same draws: an interval over indices into the units, gathered by the statistic,
+    # is the volume's interval to the last bit, and two records indexed together are
+    # resampled as pairs (their difference has no spread, the interval is its value)
+    v, b = synthetic(np.random.default_rng(11), 9)
+    assert unc.unit_interval(9, lambda i: 5 * v[i].mean(axis=-1)) == \
+        unc.volume_interval(v, 5)
+    shifted = v + 1e-3
+    low, high = unc.unit_interval(9, lambda i: (shifted[i] - v[i]).mean(axis=-1))
+    assert low == pytest.approx(1e-3, rel=1e-9) and high == pytest.approx(1e-3, rel=1e-9)
+    assert all(math.isnan(x) for x in unc.unit_interval(1, lambda i: v[i].mean(axis=-1)))
+
+
 def repeat_records(rng, volumes_base, volumes_design):
     """One repeat's gauge dataset: two designs overtopping once per period from 5.205 s
     with the given per-event volumes (m²)."""

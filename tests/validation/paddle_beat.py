@@ -12,7 +12,8 @@ mean period, whose samples are averaged over the periods, so that the particles'
 at a gauge does not raise it), the crest, the trough, the first-harmonic height and the
 second harmonic's amplitude (which the beat moves), and Fenton's values; the spread over
 the gauges, (max − min)/mean, of both heights and of the first harmonic, that of the mean
-period's H at the first, middle and last gauge, the second harmonic split into the part
+period's H at the first, middle and last gauge (with its 95 % interval over the window's
+periods, resampled), the second harmonic split into the part
 bound to the wave and the free wave the paddle shed
 (`isph.analysis.waves.second_harmonic_split`), and the first harmonic's loss per metre
 along the gauges.
@@ -43,7 +44,7 @@ import math
 import numpy as np
 
 from isph import scene as scene_mod
-from isph.analysis import waves
+from isph.analysis import uncertainty, waves
 from isph.paddle import STREAM_FUNCTION, wavenumber
 from isph.simulation import Simulation
 from tests.physics.recording import GaugeRecord
@@ -149,9 +150,12 @@ def run(order, dx, start, save, surface, periods, length, span, n_gauges, dt_max
                       ("the first harmonic", "first_harmonic")):
         print(f"  spread of {what} over the gauges (max − min)/mean: "
               f"{spread([s[key] for s in stats]):.3f}")
-    three = [stats[i]["mean_period_height"] for i in (0, n_gauges // 2, n_gauges - 1)]
+    ends = (0, n_gauges // 2, n_gauges - 1)
+    three = [stats[i]["mean_period_height"] for i in ends]
+    low, high, n_periods = spread_interval(rec.t[m], [rec.eta(i)[m] for i in ends])
     print(f"  spread of the mean period's H at x = {xs[0]:.2f}, {xs[n_gauges // 2]:.2f}, "
-          f"{xs[-1]:.2f} m: {spread(three):.3f}")
+          f"{xs[-1]:.2f} m: {spread(three):.3f} [{low:.3f}, {high:.3f}] (95 %, the "
+          f"{n_periods} periods resampled)")
     decay, error = first_harmonic_decay(xs, [s["first_harmonic"] for s in stats])
     print(f"  first harmonic's decay along the gauges (fit of ln H₁ on x): {decay:.2%} a "
           f"metre ± {error:.2%} (standard error)")
@@ -166,6 +170,23 @@ def run(order, dx, start, save, surface, periods, length, span, n_gauges, dt_max
     return {"three": spread(three), "free_ratio": free / bound,
             "first_harmonic": float(np.mean([s["first_harmonic"] for s in stats]))
             / ref.first_harmonic}
+
+
+def spread_interval(t, records):
+    """(low, high, n): the 95 % interval of the spread of the mean period's H over the
+    gauges' ``records`` (η, m, on the times t), their n whole periods resampled together
+    (the same periods at every gauge; `isph.analysis.uncertainty.unit_interval`): how far
+    one window's few periods pin the spread down."""
+    periods = waves.whole_periods(t, T)
+    cut = [np.stack([np.asarray(eta, float)[i] for i in periods]) for eta in records]
+
+    def spread_of(idx):  # idx (..., n): the periods of each resample
+        heights = np.stack([np.nanmax(mp, axis=-1) - np.nanmin(mp, axis=-1)
+                            for mp in (np.nanmean(c[idx], axis=-2) for c in cut)])
+        return (heights.max(axis=0) - heights.min(axis=0)) / heights.mean(axis=0)
+
+    low, high = uncertainty.unit_interval(len(periods), spread_of)
+    return low, high, len(periods)
 
 
 def second_harmonic(t, eta):
