@@ -6,7 +6,10 @@ with ``full``, in the design's own flume (paddle at x = −5.12 m, as the preset
 prints, per wave period, the mean surface elevation at each gauge (mm; the waves' set-down
 included), the return's books and, in the design's own flume, the water missing from it
 (overtopped and not yet pumped back) as a mean level over the 5.12 m from the paddle to
-the structure's wall (mm).
+the structure's wall (mm); the absorbing paddle's drift per period (its face's mean
+position less its target motion and the return's offset, mm, and as a level over the
+flume); and at the level gauge the issue's measure, the last three periods' mean level
+less that of periods 2–5, with its 95 % interval over the periods.
 
     python -m tests.validation.flume_level [design] [duration_s] [short|full] [dx]
 
@@ -18,6 +21,7 @@ import copy
 import sys
 
 import numpy as np
+from scipy.stats import t as student
 
 from isph import scene as scene_mod
 from isph.simulation import Simulation
@@ -26,6 +30,34 @@ from tests.physics.test_designs import DESIGN_DIR, shortened
 
 BOOKS = ("particles_overtopped", "overtopping_volume_m2", "particles_landed",
          "particles_returned", "returned_volume_m2", "return_pipe_volume_m2")
+
+
+class LevelRecord(GaugeRecord):
+    """The gauges' record, and with each sample the absorbing paddle's drift (m): its
+    face's position less its target motion and the return's offset, the forward creep
+    by which the absorber answers a mean level below its target's."""
+
+    def __init__(self, paddle):
+        super().__init__()
+        self.paddle = paddle
+        self.drift = []
+
+    def gauges(self, t, *args, **kwargs):
+        super().gauges(t, *args, **kwargs)
+        p = self.paddle
+        self.drift.append(p.x - p.target_position(t) - p.offset)
+
+
+def level_change(means, first=slice(1, 5), last=slice(-3, None)):
+    """(change, low, high): the mean of the last three periods' levels less that of
+    periods 2–5 (the issue's measure, m) and its 95 % interval (Welch's t: each period's
+    level a sample, the scatter from period to period its error)."""
+    a, b = np.asarray(means[last], float), np.asarray(means[first], float)
+    va, vb = a.var(ddof=1) / a.size, b.var(ddof=1) / b.size
+    dof = (va + vb) ** 2 / (va ** 2 / (a.size - 1) + vb ** 2 / (b.size - 1))
+    half = student.ppf(0.975, dof) * np.sqrt(va + vb)
+    change = a.mean() - b.mean()
+    return change, change - half, change + half
 
 
 def run(design, mode, duration, full=False, dx=0.02):
@@ -38,7 +70,7 @@ def run(design, mode, duration, full=False, dx=0.02):
     d.update(duration=duration, output_interval=duration)
     scene = scene_mod.from_dict(d)
     sim = Simulation(scene, progress=False)
-    rec = GaugeRecord()
+    rec = LevelRecord(sim.paddle)
     sim.run(rec)
     return scene, sim, rec
 
@@ -51,22 +83,37 @@ def main(design="sloping", duration=13.0, flume="short", dx=0.02):
         print(f"{design}, return: {mode}: " + ", ".join(f"{k} {meta[k]}" for k in BOOKS
                                                        if k in meta))
         starts = np.arange(period, duration - period + 1e-9, period)
+
+        def per_period(values):
+            values = np.asarray(values, float)
+            return np.array([np.nanmean(values[(rec.t >= s) & (rec.t < s + period - 1e-9)])
+                             for s in starts])
+
+        level = None
         for i, g in enumerate(scene.section("gauges")):
-            eta = rec.eta(i)
-            means = [np.nanmean(eta[(rec.t >= s) & (rec.t < s + period - 1e-9)]) for s in starts]
+            means = per_period(rec.eta(i))
+            if g.get("group") == "level":
+                level = means
             print(f"  {g['name']:>8}: mean level per period " +
                   " ".join(f"{1000 * m:+.1f}" for m in means) + " mm")
+        if level is not None and len(starts) >= 8:
+            change, low, high = level_change(level)
+            print(f"  level gauge, the last three periods against periods 2-5: "
+                  f"{1000 * change:+.1f} mm [{1000 * low:+.1f}, {1000 * high:+.1f}] (95 %)")
+        drift = per_period(rec.drift)
+        print("  paddle's drift per period " + " ".join(f"{1000 * m:+.0f}" for m in drift)
+              + " mm")
         # the water missing from the flume: overtopped and not yet pumped back (in flight
-        # behind the line or in the return pipe), as a mean level over the flume's length
+        # behind the line or in the return pipe), and the level the paddle's drift makes
+        # up, each as a mean level over the flume's length
         length = float(-scene.section("paddle")["x"]) if flume == "full" else None
         if length:
-            missing = (rec.volume - np.asarray(rec.returned)) / length
-            means = [missing[(rec.t >= s) & (rec.t < s + period - 1e-9)].mean()
-                     for s in starts]
+            missing = per_period((rec.volume - np.asarray(rec.returned)) / length)
             print(f"  missing from the flume, over its {length:.2f} m, per period " +
-                  " ".join(f"{1000 * m:.2f}" for m in means) + " mm")
-        print(f"  paddle mean offset at the end {sim.paddle.offset:+.4f} m, face x "
-              f"{sim.paddle.x:+.4f} m")
+                  " ".join(f"{1000 * m:.2f}" for m in missing) + " mm")
+            depth = float(scene.section("paddle")["depth"])
+            print("  the paddle's drift as a level over the flume, per period " +
+                  " ".join(f"{1000 * m * depth / length:+.2f}" for m in drift) + " mm")
 
 
 if __name__ == "__main__":
