@@ -1,0 +1,21 @@
+# #16's report: the presets again, one change at a time against the design files as they
+# stand (the stream-function paddle, the overtopped water returned). Each preset below is
+# `paper` or `quick` with one scene key changed in every design:
+#
+#   snakemake --cores 2 --configfile config/config.yaml config/changes.yaml --config preset=quick_order_1
+#
+# -> results/{preset}/summary/ (overtopping.md, per_wave.csv, waves.csv), as the preset's own
+# run; docs/validation.md, "One change at a time", gives what each did.
+presets:
+  paper_order_1: {dx: 0.01, duration: 13.0, repeats: 3, paddle: {order: 1},
+                  time_step: {cfl: 0.375, force_factor: 0.375, dt_max: 0.003}}
+  paper_order_2: {dx: 0.01, duration: 13.0, repeats: 3, paddle: {order: 2},
+                  time_step: {cfl: 0.375, force_factor: 0.375, dt_max: 0.003}}
+  paper_no_return: {dx: 0.01, duration: 13.0, repeats: 3, overtopping: {return: none},
+                    time_step: {cfl: 0.375, force_factor: 0.375, dt_max: 0.003}}
+  quick_order_1: {dx: 0.02, duration: 13.0, repeats: 3, paddle: {order: 1},
+                  time_step: {cfl: 0.375, force_factor: 0.375, dt_max: 0.003}}
+  quick_order_2: {dx: 0.02, duration: 13.0, repeats: 3, paddle: {order: 2},
+                  time_step: {cfl: 0.375, force_factor: 0.375, dt_max: 0.003}}
+  quick_no_return: {dx: 0.02, duration: 13.0, repeats: 3, overtopping: {return: none},
+                    time_step: {cfl: 0.375, force_factor: 0.375, dt_max: 0.003}}
