@@ -2,7 +2,7 @@
 # stand (the stream-function paddle, the overtopped water returned). Each preset below is
 # `paper` or `quick` with one scene key changed in every design:
 #
-#   snakemake --cores 2 --configfile config/config.yaml config/changes.yaml --config preset=quick_order_1
+#   snakemake --cores 2 --configfile config/config.yaml config/changes/config.yaml --config preset=quick_order_1
 #
 # -> results/{preset}/summary/ (overtopping.md, per_wave.csv, waves.csv), as the preset's own
 # run; docs/validation.md, "One change at a time", gives what each did.
