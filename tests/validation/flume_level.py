@@ -21,7 +21,7 @@ import copy
 import sys
 
 import numpy as np
-from scipy.stats import t as student
+from scipy import stats
 
 from isph import scene as scene_mod
 from isph.simulation import Simulation
@@ -50,14 +50,12 @@ class LevelRecord(GaugeRecord):
 
 def level_change(means, first=slice(1, 5), last=slice(-3, None)):
     """(change, low, high): the mean of the last three periods' levels less that of
-    periods 2–5 (the issue's measure, m) and its 95 % interval (Welch's t: each period's
-    level a sample, the scatter from period to period its error)."""
+    periods 2–5 (the issue's measure, m) and its 95 % interval (Welch's t,
+    `scipy.stats.ttest_ind`: each period's level a sample, the scatter from period to
+    period its error)."""
     a, b = np.asarray(means[last], float), np.asarray(means[first], float)
-    va, vb = a.var(ddof=1) / a.size, b.var(ddof=1) / b.size
-    dof = (va + vb) ** 2 / (va ** 2 / (a.size - 1) + vb ** 2 / (b.size - 1))
-    half = student.ppf(0.975, dof) * np.sqrt(va + vb)
-    change = a.mean() - b.mean()
-    return change, change - half, change + half
+    ci = stats.ttest_ind(a, b, equal_var=False).confidence_interval(0.95)
+    return a.mean() - b.mean(), float(ci.low), float(ci.high)
 
 
 def run(design, mode, duration, full=False, dx=0.02):

@@ -105,15 +105,15 @@ def main(order, dx=0.02, start=7.0, save=None, surface=False, periods=3, length=
     runs = [run(order, dx, start, saved(seed), surface, periods, length, span, n_gauges,
                 dt_max, shift_surface, designs, seed) for seed in seeds]
     if len(runs) > 1:
-        from scipy.stats import t as student
+        from scipy.stats import ttest_1samp
         print(f"over {len(runs)} runs (seeds {', '.join(map(str, seeds))}):")
         for key, what in (("three", "spread of the mean period's H at 0, ½, 1 span"),
                           ("free_ratio", "free / bound second harmonic"),
                           ("first_harmonic", "first harmonic / Fenton's, gauges' mean")):
             v = np.array([r[key] for r in runs])
-            half = student.ppf(0.975, len(v) - 1) * v.std(ddof=1) / math.sqrt(len(v))
+            ci = ttest_1samp(v, 0.0).confidence_interval(0.95)
             print(f"  {what}: {', '.join(f'{x:.3f}' for x in v)}; mean {v.mean():.3f} "
-                  f"[{v.mean() - half:.3f}, {v.mean() + half:.3f}]")
+                  f"[{ci.low:.3f}, {ci.high:.3f}]")
 
 
 def run(order, dx, start, save, surface, periods, length, span, n_gauges, dt_max,
