@@ -8,8 +8,10 @@ included), the return's books and, in the design's own flume, the water missing 
 (overtopped and not yet pumped back) as a mean level over the 5.12 m from the paddle to
 the structure's wall (mm); the absorbing paddle's drift per period (its face's mean
 position less its target motion and the return's offset, mm, and as a level over the
-flume); and at the level gauge the issue's measure, the last three periods' mean level
-less that of periods 2–5, with its 95 % interval over the periods.
+flume); the flume's mean level from its water (the drift's level less the missing
+water's, exact: the run's books, without a gauge's noise); and at the level gauge the
+issue's measure, the last three periods' mean level less that of periods 2–5, with its
+95 % interval over the periods (and the same measure on the flume's mean level).
 
     python -m tests.validation.flume_level [design] [duration_s] [short|full] [dx]
 
@@ -110,8 +112,18 @@ def main(design="sloping", duration=13.0, flume="short", dx=0.02):
             print(f"  missing from the flume, over its {length:.2f} m, per period " +
                   " ".join(f"{1000 * m:.2f}" for m in missing) + " mm")
             depth = float(scene.section("paddle")["depth"])
+            raised = drift * depth / length
             print("  the paddle's drift as a level over the flume, per period " +
-                  " ".join(f"{1000 * m * depth / length:+.2f}" for m in drift) + " mm")
+                  " ".join(f"{1000 * m:+.2f}" for m in raised) + " mm")
+            # the flume's own mean level, from its water: what the drift adds less what
+            # is missing; the run's books, exact, with no gauge's noise in them
+            flume_level = raised - missing
+            print("  the flume's mean level from its water, per period " +
+                  " ".join(f"{1000 * m:+.2f}" for m in flume_level) + " mm")
+            if len(starts) >= 8:
+                change = flume_level[-3:].mean() - flume_level[1:5].mean()
+                print(f"  the flume's mean level, the last three periods against periods "
+                      f"2-5: {1000 * change:+.2f} mm")
 
 
 if __name__ == "__main__":
