@@ -13,7 +13,8 @@ at a gauge does not raise it), the crest, the trough, the first-harmonic height 
 second harmonic's amplitude (which the beat moves), and Fenton's values; the spread over
 the gauges, (max − min)/mean, of both heights and of the first harmonic, that of the mean
 period's H at the first, middle and last gauge (with its 95 % interval over the window's
-periods, resampled), the second harmonic split into the part
+periods, resampled), the beat's variation fitted over all the gauges (`beat_fit`, with
+its interval), the second harmonic split into the part
 bound to the wave and the free wave the paddle shed
 (`isph.analysis.waves.second_harmonic_split`), and the first harmonic's loss per metre
 along the gauges.
@@ -21,6 +22,8 @@ along the gauges.
     python -m tests.validation.paddle_beat ORDER [dx] [window_start_s] [--save FILE.npz]
         [--surface] [--periods N] [--length L] [--span S] [--gauges N] [--dt-max DT]
         [--shift-surface none|tangential] [--designs] [--seeds S …]
+    python -m tests.validation.paddle_beat ORDER [dx] [window_start_s] --load FILE.npz
+        [--periods N]
 
 (ORDER 1, 2 or stream_function; dx default 0.02 m; ``--save`` keeps the gauges' records,
 t and η;
@@ -35,7 +38,8 @@ largest time step, s, the scene's default 2 ms unless given; ``--shift-surface``
 ``--designs``: the ``free_surface`` and ``shifting`` sections as the design files declare
 them; ``--seeds``: one run a seed, the lattice perturbed as a repeat's (scene key
 ``seed``), and the spread at 0, ½ and 1 span over the runs with its interval; with
-``--save``, one file a seed, FILE-seedS.npz.)
+``--save``, one file a seed, FILE-seedS.npz; ``--load``: the statistics of a file that
+``--save`` wrote, over the window given, without a run: ORDER and dx are the file's.)
 """
 
 import argparse
@@ -119,48 +123,64 @@ def main(order, dx=0.02, start=7.0, save=None, surface=False, periods=3, length=
 def run(order, dx, start, save, surface, periods, length, span, n_gauges, dt_max,
         shift_surface, designs, seed):
     """One flume: prints the gauges' statistics; returns the measures `main` sums up."""
-    ref = waves.fenton(H, T, D)
-    lb = beat_length(ref)
-    span = lb if span is None else span
+    span = beat_length(waves.fenton(H, T, D)) if span is None else span
     xs = [1.0 + i * span / (n_gauges - 1) for i in range(n_gauges)]
     sim = Simulation(flume(order, dx, xs, start + periods * T + 0.2, surface,
                            length or LENGTH, dt_max, shift_surface, designs, seed),
                      progress=False)
     rec = GaugeRecord()
     sim.run(rec)
+    eta = np.stack([rec.eta(i) for i in range(len(xs))])
     if save:
-        np.savez(save, t=rec.t, eta=np.stack([rec.eta(i) for i in range(len(xs))]),
-                 x=np.array(xs), order=order, dx=dx)
-    m = (rec.t >= start - 1e-9) & (rec.t < start + periods * T - 1e-9)
+        np.savez(save, t=rec.t, eta=eta, x=np.array(xs), order=order, dx=dx)
+    return report(order, dx, seed, rec.t, eta, xs, start, periods)
+
+
+def report(order, dx, seed, t, records, xs, start, periods):
+    """Prints the gauges' statistics over the window of ``periods`` periods from
+    ``start`` (s), ``records`` η (m, one row a gauge at ``xs``) on the times t; returns
+    the measures `main` sums up."""
+    ref = waves.fenton(H, T, D)
+    lb = beat_length(ref)
+    n_gauges = len(xs)
+    t = np.asarray(t, float)
+    records = np.asarray(records, float)
+    m = (t >= start - 1e-9) & (t < start + periods * T - 1e-9)
     print(f"order {order}, dx {dx} m, seed {seed}, beat length {lb:.2f} m, window "
           f"{start}–{start + periods * T:.1f} s; Fenton: H {H:.4f}, crest "
           f"{ref.crest:+.4f}, trough {ref.trough:+.4f}, first harmonic "
           f"{ref.first_harmonic:.4f} m")
     stats = []
     for i, x in enumerate(xs):
-        s = waves.record_statistics(rec.t[m], rec.eta(i)[m], T, still_water_level=D)
+        s = waves.record_statistics(t[m], records[i][m], T, still_water_level=D)
         stats.append(s)
         print(f"  x = {x:5.2f} m: H {s['height']:.4f} ({s['height'] / H:.3f} of Fenton's), "
               f"mean period's H {s['mean_period_height']:.4f} "
               f"({s['mean_period_height'] / H:.3f}), crest {s['crest']:+.4f}, trough "
               f"{s['trough']:+.4f}, first harmonic {s['first_harmonic']:.4f} "
               f"({s['first_harmonic'] / ref.first_harmonic:.3f}), second harmonic "
-              f"{second_harmonic(rec.t[m], rec.eta(i)[m]):.4f}")
+              f"{second_harmonic(t[m], records[i][m]):.4f}")
     for what, key in (("H", "height"), ("the mean period's H", "mean_period_height"),
                       ("the first harmonic", "first_harmonic")):
         print(f"  spread of {what} over the gauges (max − min)/mean: "
               f"{spread([s[key] for s in stats]):.3f}")
     ends = (0, n_gauges // 2, n_gauges - 1)
     three = [stats[i]["mean_period_height"] for i in ends]
-    low, high, n_periods = spread_interval(rec.t[m], [rec.eta(i)[m] for i in ends])
+    low, high, n_periods = spread_interval(t[m], [records[i][m] for i in ends])
     print(f"  spread of the mean period's H at x = {xs[0]:.2f}, {xs[n_gauges // 2]:.2f}, "
           f"{xs[-1]:.2f} m: {spread(three):.3f} [{low:.3f}, {high:.3f}] (95 %, the "
           f"{n_periods} periods resampled)")
+    if n_gauges >= 5:
+        value, low, high, n_periods = beat_fit(t[m], records[:, m], xs, lb)
+        print(f"  the beat's variation of the mean period's H, fitted over the {n_gauges} "
+              f"gauges (peak-to-peak over the mean, a straight line taken out): "
+              f"{value:.3f} [{low:.3f}, {high:.3f}] (95 %, the {n_periods} periods "
+              f"resampled)")
     decay, error = first_harmonic_decay(xs, [s["first_harmonic"] for s in stats])
     print(f"  first harmonic's decay along the gauges (fit of ln H₁ on x): {decay:.2%} a "
           f"metre ± {error:.2%} (standard error)")
-    eta = np.stack([rec.eta(i)[m] - D for i in range(len(xs))])
-    split = waves.second_harmonic_split(rec.t[m], eta, xs, T, ref.wavenumber,
+    eta = np.stack([records[i][m] - D for i in range(len(xs))])
+    split = waves.second_harmonic_split(t[m], eta, xs, T, ref.wavenumber,
                                         wavenumber(T / 2.0, D))
     bound, free = abs(split["bound"]), abs(split["free"])
     fenton2 = 2.0 * abs(np.mean(ref.profile * np.exp(-2j * ref.phase)))
@@ -172,21 +192,57 @@ def run(order, dx, start, save, surface, periods, length, span, n_gauges, dt_max
             / ref.first_harmonic}
 
 
+def _period_heights(t, records):
+    """(n, heights): the window's n whole periods, and ``heights(idx)``, the mean
+    period's crest-to-trough height (m) at each gauge, shape (gauges, ...), of the
+    periods ``idx`` (..., n) (the same periods at every gauge)."""
+    periods = waves.whole_periods(t, T)
+    cut = [np.stack([np.asarray(eta, float)[i] for i in periods]) for eta in records]
+
+    def heights(idx):
+        return np.stack([np.nanmax(mp, axis=-1) - np.nanmin(mp, axis=-1)
+                         for mp in (np.nanmean(c[idx], axis=-2) for c in cut)])
+
+    return len(periods), heights
+
+
 def spread_interval(t, records):
     """(low, high, n): the 95 % interval of the spread of the mean period's H over the
     gauges' ``records`` (η, m, on the times t), their n whole periods resampled together
     (the same periods at every gauge; `isph.analysis.uncertainty.unit_interval`): how far
     one window's few periods pin the spread down."""
-    periods = waves.whole_periods(t, T)
-    cut = [np.stack([np.asarray(eta, float)[i] for i in periods]) for eta in records]
+    n, heights = _period_heights(t, records)
 
     def spread_of(idx):  # idx (..., n): the periods of each resample
-        heights = np.stack([np.nanmax(mp, axis=-1) - np.nanmin(mp, axis=-1)
-                            for mp in (np.nanmean(c[idx], axis=-2) for c in cut)])
-        return (heights.max(axis=0) - heights.min(axis=0)) / heights.mean(axis=0)
+        h = heights(idx)
+        return (h.max(axis=0) - h.min(axis=0)) / h.mean(axis=0)
 
-    low, high = uncertainty.unit_interval(len(periods), spread_of)
-    return low, high, len(periods)
+    low, high = uncertainty.unit_interval(n, spread_of)
+    return low, high, n
+
+
+def beat_fit(t, records, xs, length):
+    """(value, low, high, n): the height's variation along the flume that a beat of
+    ``length`` (m) makes, from all the gauges at once: the mean period's H at the gauges
+    ``xs`` fitted by least squares with a + b (x − x̄) + c cos(2πx/L) + s sin(2πx/L), and
+    the beat's peak-to-peak over the mean, 2 √(c² + s²)/a, with its 95 % interval over
+    the window's n periods resampled (as `spread_interval`). The straight line takes a
+    loss along the flume out of the beat. Unlike the spread of three gauges it does not
+    take the largest and the smallest of noisy heights, so the noise raises it less."""
+    xs = np.asarray(xs, float)
+    if len(xs) < 5:
+        raise ValueError(f"beat_fit: {len(xs)} gauges; four parameters need five or more")
+    q = 2.0 * math.pi * xs / length
+    fit = np.linalg.pinv(np.column_stack([np.ones_like(xs), xs - xs.mean(), np.cos(q),
+                                          np.sin(q)]))
+    n, heights = _period_heights(t, records)
+
+    def variation(idx):
+        c = np.tensordot(fit, heights(idx), axes=(1, 0))
+        return 2.0 * np.hypot(c[2], c[3]) / c[0]
+
+    low, high = uncertainty.unit_interval(n, variation)
+    return float(variation(np.arange(n))), low, high, n
 
 
 def second_harmonic(t, eta):
@@ -219,6 +275,12 @@ if __name__ == "__main__":
     cli.add_argument("--shift-surface", choices=("none", "tangential"), default=None)
     cli.add_argument("--designs", action="store_true")
     cli.add_argument("--seeds", type=int, nargs="+", default=[None])
+    cli.add_argument("--load", default=None)
     a = cli.parse_args()
+    if a.load:  # the statistics of saved records, without a run
+        saved = np.load(a.load)
+        report(saved["order"].item(), float(saved["dx"]), None, saved["t"], saved["eta"],
+               list(saved["x"]), a.start, a.periods)
+        raise SystemExit
     main(a.order, a.dx, a.start, a.save, a.surface, a.periods, a.length, a.span, a.gauges,
          a.dt_max, a.shift_surface, a.designs, a.seeds)
