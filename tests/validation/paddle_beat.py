@@ -13,8 +13,7 @@ at a gauge does not raise it), the crest, the trough, the first-harmonic height 
 second harmonic's amplitude (which the beat moves), and Fenton's values; the spread over
 the gauges, (max − min)/mean, of both heights and of the first harmonic, that of the mean
 period's H at the first, middle and last gauge (with its 95 % interval over the window's
-periods, resampled), the beat's variation fitted over all the gauges (`beat_fit`, with
-its interval), the second harmonic split into the part
+periods, resampled), the second harmonic split into the part
 bound to the wave and the free wave the paddle shed
 (`isph.analysis.waves.second_harmonic_split`), and the first harmonic's loss per metre
 along the gauges.
@@ -170,12 +169,6 @@ def report(order, dx, seed, t, records, xs, start, periods):
     print(f"  spread of the mean period's H at x = {xs[0]:.2f}, {xs[n_gauges // 2]:.2f}, "
           f"{xs[-1]:.2f} m: {spread(three):.3f} [{low:.3f}, {high:.3f}] (95 %, the "
           f"{n_periods} periods resampled)")
-    if n_gauges >= 5:
-        value, low, high, n_periods = beat_fit(t[m], records[:, m], xs, lb)
-        print(f"  the beat's variation of the mean period's H, fitted over the {n_gauges} "
-              f"gauges (peak-to-peak over the mean, a straight line taken out): "
-              f"{value:.3f} [{low:.3f}, {high:.3f}] (95 %, the {n_periods} periods "
-              f"resampled)")
     decay, error = first_harmonic_decay(xs, [s["first_harmonic"] for s in stats])
     print(f"  first harmonic's decay along the gauges (fit of ln H₁ on x): {decay:.2%} a "
           f"metre ± {error:.2%} (standard error)")
@@ -192,57 +185,21 @@ def report(order, dx, seed, t, records, xs, start, periods):
             / ref.first_harmonic}
 
 
-def _period_heights(t, records):
-    """(n, heights): the window's n whole periods, and ``heights(idx)``, the mean
-    period's crest-to-trough height (m) at each gauge, shape (gauges, ...), of the
-    periods ``idx`` (..., n) (the same periods at every gauge)."""
-    periods = waves.whole_periods(t, T)
-    cut = [np.stack([np.asarray(eta, float)[i] for i in periods]) for eta in records]
-
-    def heights(idx):
-        return np.stack([np.nanmax(mp, axis=-1) - np.nanmin(mp, axis=-1)
-                         for mp in (np.nanmean(c[idx], axis=-2) for c in cut)])
-
-    return len(periods), heights
-
-
 def spread_interval(t, records):
     """(low, high, n): the 95 % interval of the spread of the mean period's H over the
     gauges' ``records`` (η, m, on the times t), their n whole periods resampled together
     (the same periods at every gauge; `isph.analysis.uncertainty.unit_interval`): how far
     one window's few periods pin the spread down."""
-    n, heights = _period_heights(t, records)
+    periods = waves.whole_periods(t, T)
+    cut = [np.stack([np.asarray(eta, float)[i] for i in periods]) for eta in records]
 
     def spread_of(idx):  # idx (..., n): the periods of each resample
-        h = heights(idx)
-        return (h.max(axis=0) - h.min(axis=0)) / h.mean(axis=0)
+        heights = np.stack([np.nanmax(mp, axis=-1) - np.nanmin(mp, axis=-1)
+                            for mp in (np.nanmean(c[idx], axis=-2) for c in cut)])
+        return (heights.max(axis=0) - heights.min(axis=0)) / heights.mean(axis=0)
 
-    low, high = uncertainty.unit_interval(n, spread_of)
-    return low, high, n
-
-
-def beat_fit(t, records, xs, length):
-    """(value, low, high, n): the height's variation along the flume that a beat of
-    ``length`` (m) makes, from all the gauges at once: the mean period's H at the gauges
-    ``xs`` fitted by least squares with a + b (x − x̄) + c cos(2πx/L) + s sin(2πx/L), and
-    the beat's peak-to-peak over the mean, 2 √(c² + s²)/a, with its 95 % interval over
-    the window's n periods resampled (as `spread_interval`). The straight line takes a
-    loss along the flume out of the beat. Unlike the spread of three gauges it does not
-    take the largest and the smallest of noisy heights, so the noise raises it less."""
-    xs = np.asarray(xs, float)
-    if len(xs) < 5:
-        raise ValueError(f"beat_fit: {len(xs)} gauges; four parameters need five or more")
-    q = 2.0 * math.pi * xs / length
-    fit = np.linalg.pinv(np.column_stack([np.ones_like(xs), xs - xs.mean(), np.cos(q),
-                                          np.sin(q)]))
-    n, heights = _period_heights(t, records)
-
-    def variation(idx):
-        c = np.tensordot(fit, heights(idx), axes=(1, 0))
-        return 2.0 * np.hypot(c[2], c[3]) / c[0]
-
-    low, high = uncertainty.unit_interval(n, variation)
-    return float(variation(np.arange(n))), low, high, n
+    low, high = uncertainty.unit_interval(len(periods), spread_of)
+    return low, high, len(periods)
 
 
 def second_harmonic(t, eta):
