@@ -38,7 +38,8 @@ largest time step, s, the scene's default 2 ms unless given; ``--shift-surface``
 them; ``--seeds``: one run a seed, the lattice perturbed as a repeat's (scene key
 ``seed``), and the spread at 0, ½ and 1 span over the runs with its interval; with
 ``--save``, one file a seed, FILE-seedS.npz; ``--load``: the statistics of a file that
-``--save`` wrote, over the window given, without a run: ORDER and dx are the file's.)
+``--save`` wrote, over the window given, without a run; ORDER must be the file's, dx
+is the file's.)
 """
 
 import argparse
@@ -236,6 +237,9 @@ if __name__ == "__main__":
     a = cli.parse_args()
     if a.load:  # the statistics of saved records, without a run
         saved = np.load(a.load)
+        if str(saved["order"].item()) != str(a.order):
+            cli.error(f"--load: {a.load} holds a run of order {saved['order'].item()}, "
+                      f"not {a.order}")
         report(saved["order"].item(), float(saved["dx"]), None, saved["t"], saved["eta"],
                list(saved["x"]), a.start, a.periods)
         raise SystemExit
