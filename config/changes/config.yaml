@@ -6,16 +6,17 @@
 #
 # -> results/{preset}/summary/ (overtopping.md, per_wave.csv, waves.csv), as the preset's own
 # run; docs/validation.md, "One change at a time", gives what each did.
+# every preset takes the shipped presets' steps (config/config.yaml), written once here
 presets:
   paper_order_1: {dx: 0.01, duration: 13.0, repeats: 3, paddle: {order: 1},
-                  time_step: {cfl: 0.375, force_factor: 0.375, dt_max: 0.003}}
+                  time_step: &steps {cfl: 0.375, force_factor: 0.375, dt_max: 0.003}}
   paper_order_2: {dx: 0.01, duration: 13.0, repeats: 3, paddle: {order: 2},
-                  time_step: {cfl: 0.375, force_factor: 0.375, dt_max: 0.003}}
+                  time_step: *steps}
   paper_no_return: {dx: 0.01, duration: 13.0, repeats: 3, overtopping: {return: none},
-                    time_step: {cfl: 0.375, force_factor: 0.375, dt_max: 0.003}}
+                    time_step: *steps}
   quick_order_1: {dx: 0.02, duration: 13.0, repeats: 3, paddle: {order: 1},
-                  time_step: {cfl: 0.375, force_factor: 0.375, dt_max: 0.003}}
+                  time_step: *steps}
   quick_order_2: {dx: 0.02, duration: 13.0, repeats: 3, paddle: {order: 2},
-                  time_step: {cfl: 0.375, force_factor: 0.375, dt_max: 0.003}}
+                  time_step: *steps}
   quick_no_return: {dx: 0.02, duration: 13.0, repeats: 3, overtopping: {return: none},
-                    time_step: {cfl: 0.375, force_factor: 0.375, dt_max: 0.003}}
+                    time_step: *steps}

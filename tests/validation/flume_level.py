@@ -50,7 +50,11 @@ class LevelRecord(GaugeRecord):
         self.drift.append(p.x - p.target_position(t) - p.offset)
 
 
-def level_change(means, first=slice(1, 5), last=slice(-3, None)):
+# the issue's measure: the last three periods' level against that of periods 2–5
+FIRST, LAST = slice(1, 5), slice(-3, None)
+
+
+def level_change(means, first=FIRST, last=LAST):
     """(change, low, high): the mean of the last three periods' levels less that of
     periods 2–5 (the issue's measure, m) and its 95 % interval (Welch's t,
     `scipy.stats.ttest_ind`: each period's level a sample, the scatter from period to
@@ -121,7 +125,7 @@ def main(design="sloping", duration=13.0, flume="short", dx=0.02):
             print("  the flume's mean level from its water, per period " +
                   " ".join(f"{1000 * m:+.2f}" for m in flume_level) + " mm")
             if len(starts) >= 8:
-                change = flume_level[-3:].mean() - flume_level[1:5].mean()
+                change = flume_level[LAST].mean() - flume_level[FIRST].mean()
                 print(f"  the flume's mean level, the last three periods against periods "
                       f"2-5: {1000 * change:+.2f} mm")
 

@@ -166,15 +166,14 @@ def report(order, dx, seed, t, records, xs, start, periods):
               f"{spread([s[key] for s in stats]):.3f}")
     ends = (0, n_gauges // 2, n_gauges - 1)
     three = [stats[i]["mean_period_height"] for i in ends]
-    low, high, n_periods = spread_interval(t[m], [records[i][m] for i in ends])
+    low, high, n_periods = spread_interval(t[m], records[list(ends)][:, m])
     print(f"  spread of the mean period's H at x = {xs[0]:.2f}, {xs[n_gauges // 2]:.2f}, "
           f"{xs[-1]:.2f} m: {spread(three):.3f} [{low:.3f}, {high:.3f}] (95 %, the "
           f"{n_periods} periods resampled)")
     decay, error = first_harmonic_decay(xs, [s["first_harmonic"] for s in stats])
     print(f"  first harmonic's decay along the gauges (fit of ln H₁ on x): {decay:.2%} a "
           f"metre ± {error:.2%} (standard error)")
-    eta = np.stack([records[i][m] - D for i in range(len(xs))])
-    split = waves.second_harmonic_split(t[m], eta, xs, T, ref.wavenumber,
+    split = waves.second_harmonic_split(t[m], records[:, m] - D, xs, T, ref.wavenumber,
                                         wavenumber(T / 2.0, D))
     bound, free = abs(split["bound"]), abs(split["free"])
     fenton2 = 2.0 * abs(np.mean(ref.profile * np.exp(-2j * ref.phase)))
