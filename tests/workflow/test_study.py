@@ -24,6 +24,16 @@ def test_the_study_config():
                                "tolerances": [1.0e-4, 1.0e-6, 1.0e-8], "reuse_runs": True}
 
 
+def test_the_study_schema_defaults_are_the_shipped_study():
+    # a config that leaves a study key out plans the study config.yaml ships (whose
+    # time-step factors the presets' cfl of 0.375 allows), as docs/workflow.md gives it
+    schema = yaml.safe_load((ROOT / "workflow" / "schemas" / "config.schema.yaml").read_text())
+    study = schema["properties"]["study"]["properties"]
+    assert {key: spec["default"] for key, spec in study.items()} == CONFIG["study"]
+    cfl = max(p["time_step"]["cfl"] for p in CONFIG["presets"].values() if "time_step" in p)
+    assert max(CONFIG["study"]["time_step_factors"]) * cfl <= 0.5
+
+
 def test_the_study_plans_two_designs_over_seven_cases():
     proc = snakemake("-n", "--forceall", "--cores", "2", "study")
     assert proc.returncode == 0, proc.output

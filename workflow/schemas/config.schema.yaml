@@ -144,9 +144,10 @@ properties:
       time_step_factors:
         description: >-
           factors of time_step.cfl, force_factor and dt_max together, at the coarsest
-          spacing (the scene schema caps cfl and force_factor at 0.5: 2 with the defaults)
+          spacing (the scene schema caps cfl and force_factor at 0.5: 4/3 with the
+          presets' 0.375, 2 with the scene's own 0.25)
         $ref: "#/$defs/positive_list"
-        default: [0.5, 1.0, 2.0]
+        default: [0.5, 1.0, 1.333]
       tolerances:
         description: pressure_solver.tolerance values, at the coarsest spacing
         $ref: "#/$defs/positive_list"
