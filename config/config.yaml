@@ -27,7 +27,7 @@ baseline: porous
 # steps land on the 10-ms gauge samples in equal parts, so a cap of 3 ms gives four steps of
 # 2.5 ms a sample instead of five of 2 ms, 1.25 times fewer steps, with the paper preset's
 # three-repeat answer unchanged within its intervals (docs/validation.md, "The time step
-# at dx = 0.01 m, three repeats"). One paper run costs about 3 CPU-minutes.
+# at dx = 0.01 m, three repeats"). One paper run costs 1.2–2.5 CPU-minutes (2026-12-24).
 presets:
   paper: {dx: 0.01, duration: 13.0, repeats: 3,
           time_step: {cfl: 0.375, force_factor: 0.375, dt_max: 0.003}}
@@ -36,8 +36,9 @@ presets:
 
 # The preset `snakemake --cores 2` runs; `--config preset=quick` picks another. The default
 # is the paper's resolution: its nine runs (three designs of about 16,000 particles, three
-# repeats each) took 13 min 46 s from a fresh checkout on a 2-core machine, within the 20
-# that the default should need there.
+# repeats each) took 8–11 min on a 2-core machine with numba's cache warm (2026-12-24;
+# 13 min 46 s from a fresh checkout on 2026-12-22), within the 20 that the default should
+# need there.
 preset: paper
 
 # Threads per job. With --cores 2 and simulate: 1 two designs run side by side; with
