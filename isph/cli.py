@@ -47,6 +47,7 @@ def run(scene_path, out_dir, progress=True, resume=False, keep_checkpoint=False,
     from .scene import load
     from .simulation import Simulation
 
+    io.clear_outputs(out_dir)  # an earlier run's: a bad scene leaves none of them behind
     scene = load(scene_path)
     sim = Simulation(scene, progress=progress)
     ckpt = io.latest_checkpoint(out_dir) if resume else None
@@ -64,7 +65,11 @@ def run(scene_path, out_dir, progress=True, resume=False, keep_checkpoint=False,
     except BaseException:
         writer.abort()
         raise
-    writer.finish(sim.metadata(), keep_checkpoint=keep_checkpoint)
+    try:
+        writer.finish(sim.metadata(), keep_checkpoint=keep_checkpoint)
+    except BaseException:
+        writer.abort()
+        raise
     return sim
 
 

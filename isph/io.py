@@ -96,11 +96,9 @@ class RunWriter:
         self.dir = Path(out_dir)
         self.command = command
         self.dir.mkdir(parents=True, exist_ok=True)
-        self.final = {"particles": self.dir / "particles.nc", "gauges": self.dir / "gauges.nc"}
+        self.final = output_paths(self.dir)
         self.part = {k: v.with_suffix(".nc.part") for k, v in self.final.items()}
-        for path in self.final.values():
-            if path.exists():
-                path.unlink()
+        clear_outputs(self.dir)
         self.n_total = particles.n_total
         self.scene = scene
         self._gauge_buffer = []  # gauge samples not yet written (`gauges`)
@@ -280,14 +278,15 @@ class RunWriter:
         for key in self.part:
             shutil.copyfile(self.part[key], tmp / f"{key}.nc")
         np.savez(tmp / "state.npz", **state)
-        final = root / name
-        if final.exists():
-            shutil.rmtree(final)
+        final, k = root / name, 0
+        while final.exists():  # a second checkpoint of a step gets a name of its own, so
+            k += 1             # that LATEST never names a folder being replaced
+            final = root / f"{name}-{k}"
         os.replace(tmp, final)
-        (root / "LATEST.tmp").write_text(name + "\n")
+        (root / "LATEST.tmp").write_text(final.name + "\n")
         os.replace(root / "LATEST.tmp", root / "LATEST")
         for old in root.iterdir():
-            if old.is_dir() and old.name != name:
+            if old.is_dir() and old.name != final.name:
                 shutil.rmtree(old)
 
     def finish(self, metadata, keep_checkpoint=False):
@@ -298,8 +297,14 @@ class RunWriter:
             for key, value in metadata.items():
                 ds.setncattr(key, value)
             ds.close()
-        for key in self.final:
-            os.replace(self.part[key], self.final[key])
+        # particles.nc last: a run stopped between the two renames has no particles.nc,
+        # so it does not look finished; a failure here leaves neither file
+        try:
+            for key in ("gauges", "particles"):
+                os.replace(self.part[key], self.final[key])
+        except BaseException:
+            clear_outputs(self.dir)
+            raise
         if not keep_checkpoint and (self.dir / "checkpoint").exists():
             shutil.rmtree(self.dir / "checkpoint")
 
@@ -313,6 +318,20 @@ class RunWriter:
         for path in self.part.values():
             if path.exists():
                 path.unlink()
+
+
+def output_paths(out_dir):
+    """The final names of a run's two datasets in ``out_dir``."""
+    d = Path(out_dir)
+    return {"particles": d / "particles.nc", "gauges": d / "gauges.nc"}
+
+
+def clear_outputs(out_dir):
+    """Remove a run's finished datasets from ``out_dir`` (those of an earlier run there):
+    a run that then fails leaves none that look complete."""
+    for path in output_paths(out_dir).values():
+        if path.exists():
+            path.unlink()
 
 
 def latest_checkpoint(out_dir):

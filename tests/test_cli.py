@@ -1,3 +1,4 @@
+import os
 import subprocess
 import sys
 
@@ -54,6 +55,40 @@ def test_bad_scene_exits_2_with_one_line_and_no_outputs(tmp_path, tank_scene):
     assert proc.stderr.strip().count("\n") == 0
     assert "dx: -1 is less than or equal to the minimum of 0" in proc.stderr
     assert not out.exists() or not any(out.iterdir())
+
+
+def test_a_bad_scene_leaves_no_earlier_run_that_looks_like_its_own(tmp_path, tank_scene):
+    scene = tank_scene()
+    scene["dx"] = -1
+    path = write_scene(tmp_path / "bad.yaml", scene)
+    out = tmp_path / "run"
+    out.mkdir()
+    for name in ("particles.nc", "gauges.nc"):  # an earlier run's finished datasets
+        (out / name).write_bytes(b"CDF")
+    assert main(["run", str(path), "--out", str(out), "--quiet"]) == 2
+    assert not any(out.iterdir())
+
+
+def test_a_failure_while_the_files_get_their_names_leaves_neither(tmp_path, tank_scene,
+                                                                  monkeypatch):
+    from isph import cli
+
+    real = os.replace
+
+    def fails_on_particles(src, dst):
+        if str(dst).endswith("particles.nc"):
+            raise OSError("disk full")
+        return real(src, dst)
+
+    scene = tank_scene(dx=0.05, width=0.5, depth=0.2, duration=0.05)
+    path = write_scene(tmp_path / "tank.yaml", scene)
+    out = tmp_path / "run"
+    monkeypatch.setattr(io.os, "replace", fails_on_particles)
+    with pytest.raises(OSError, match="disk full"):
+        cli.run(path, out, progress=False)
+    # gauges.nc had its name first, and is taken back: nothing there looks finished
+    assert not (out / "particles.nc").exists() and not (out / "gauges.nc").exists()
+    assert not list(out.glob("*.part"))
 
 
 def test_failed_run_leaves_no_complete_looking_file(tmp_path, tank_scene, monkeypatch):

@@ -127,6 +127,37 @@ def test_killed_run_leaves_nothing_complete_and_resume_matches(tmp_path, tank_sc
     assert not (out / "checkpoint").exists()
 
 
+def test_a_second_checkpoint_of_a_step_never_leaves_latest_naming_a_missing_folder(
+        tmp_path, tank_scene, monkeypatch):
+    from isph.scene import from_dict
+    from isph.simulation import Simulation
+
+    sc = from_dict(small_tank(tank_scene, duration=0.05))
+    sim = Simulation(sc, progress=False)
+    sim.run()
+    writer = io.RunWriter(tmp_path / "run", sc, sim.particles)
+    state = sim.state()
+    writer.checkpoint(state)
+    first = io.latest_checkpoint(tmp_path / "run")
+    real = os.replace
+
+    def killed_before_the_new_folder_is_named(src, dst):
+        if str(src).endswith(".tmp") and not str(src).endswith("LATEST.tmp"):
+            raise KeyboardInterrupt
+        return real(src, dst)
+
+    monkeypatch.setattr(io.os, "replace", killed_before_the_new_folder_is_named)
+    with pytest.raises(KeyboardInterrupt):
+        writer.checkpoint(state)  # the same step again, stopped half way
+    assert io.latest_checkpoint(tmp_path / "run") == first  # the first one still stands
+    monkeypatch.setattr(io.os, "replace", real)
+    writer.checkpoint(state)
+    second = io.latest_checkpoint(tmp_path / "run")
+    assert second is not None and second != first and not first.exists()
+    assert int(io.load_state(second)["n_steps"]) == sim.n_steps
+    writer.abort()
+
+
 @pytest.mark.slow
 def test_memory_stays_flat_over_a_long_run(tmp_path, tank_scene):
     """Snapshots go to disk as they are taken: the resident memory of a run of 3,000

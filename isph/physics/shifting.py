@@ -42,11 +42,12 @@ def _squared_distances(x, z, start, index, targets, out):
 
 @njit(cache=True, parallel=True, error_model="numpy")
 def _pair_weights(d2, volume, h, inv_w_dx):
-    """In place: |r_ab|² becomes V_b (1 + R (W_ab/W(Δx))⁴) W'(r_ab)/r_ab (1/m³; 0 where
-    r_ab = 0). A loop over the pairs alone, without a sum: the compiler evaluates it four
-    pairs at a time (square roots and divisions included), where inside the sum over
-    the neighbours it could not; ``error_model="numpy"`` leaves out the division's check
-    for zero, whose result the select below drops."""
+    """In place: |r_ab|² becomes V_b (1 + R (W_ab/W(Δx))⁴) W'(r_ab)/r_ab (1/m²: V_b in m²
+    per metre of width, W'/r in 1/m⁴; 0 where r_ab = 0). A loop over the pairs alone,
+    without a sum: the compiler evaluates it four pairs at a time (square roots and
+    divisions included), where inside the sum over the neighbours it could not;
+    ``error_model="numpy"`` leaves out the division's check for zero, whose result the
+    select below drops."""
     for k in prange(d2.shape[0]):
         r = math.sqrt(d2[k])
         wr, dwr = w_and_dw_dr(r, h)
