@@ -41,6 +41,14 @@ where U exceeds `SECOND_ORDER_URSELL` = 5 (a bound harmonic of 5 % and more), 1 
 Beyond U ≈ 26 Stokes' second-order theory itself no longer holds (`STOKES_URSELL_LIMIT`):
 the correction still removes most of the free harmonic there, but not all of it.
 
+The free second harmonic is linear in X₂ (the paddle's own transfer at 2ω), so the motion
+that cancels it can be measured where the theory falls short: with F₁ the free wave of the
+first-order motion and ΔF what Madsen's A₂ adds to it (complex amplitudes, the two
+runs' least-squares split over gauges along the flume), A₂ times −F₁/ΔF cancels it. For
+the paper's wave (U = 21) at dx = 0.01 m that factor is about 2 (``second_order_gain``,
+a scene key; docs/validation.md, the beat): Madsen's A₂ removes about half of the free
+wave there, and twice it nearly all of it.
+
 Stream function (``order`` "stream_function", opt-in; Zhang & Schäffer 2007). Beyond
 Stokes' second order the bound harmonics are those of the fully nonlinear wave: the
 paddle moves as the water column under Fenton's wave in Goring's flux method, its first
@@ -215,11 +223,13 @@ class Paddle:
 
     ``x0``: rest position of the paddle face; ``height`` H and ``period`` T of the target
     wave in ``depth`` d; ``stroke`` S (full stroke) from Biesel unless given; ``order`` 1
-    (Biesel) or 2 (Madsen's second-order motion on top).
+    (Biesel) or 2 (Madsen's second-order motion on top); ``second_order_gain``: a factor
+    on Madsen's A₂ (order 2 only; 1 is the theory's, a larger one a measured calibration,
+    see the module's docstring).
     """
 
     def __init__(self, x0, height, period, depth, stroke=None, ramp_periods=2.0,
-                 absorbing=False, g=9.81, drift_periods=4.0, order=1):
+                 absorbing=False, g=9.81, drift_periods=4.0, order=1, second_order_gain=1.0):
         self.x0 = float(x0)
         self.height = float(height)
         self.period = float(period)
@@ -243,7 +253,8 @@ class Paddle:
             self.x_harmonics, self.eta_harmonics, self.eta_mean = stream_function_motion(
                 first, self.period, self.depth, self.g)
         if self.order == 2:
-            self.stroke2 = second_order_stroke(first, self.period, self.depth, self.g)
+            self.stroke2 = second_order_gain * second_order_stroke(first, self.period,
+                                                                   self.depth, self.g)
             self.bound2 = bound_second_harmonic(first, self.period, self.depth, self.g)
         else:
             self.stroke2 = self.bound2 = 0.0

@@ -170,7 +170,8 @@ def _paddle_excursion(pad, g):
 
     paddle = Paddle(pad["x"], pad["height"], pad["period"], pad["depth"],
                     stroke=pad.get("stroke"), ramp_periods=pad["ramp_periods"], g=g,
-                    order=_paddle_order(pad, g))
+                    order=_paddle_order(pad, g),
+                    second_order_gain=pad.get("second_order_gain", 1.0))
     n = int(min(20000, max(256, 64 * (pad["ramp_periods"] + 1))))
     t = np.linspace(0.0, paddle.ramp + paddle.period, n)
     x = np.array([paddle.target_position(ti) for ti in t])
@@ -460,6 +461,10 @@ def _fill_paddle_order(d):
     pad = d.get("paddle")
     if pad:
         pad["order"] = _paddle_order(pad, abs(float(d["gravity"])))
+        if "second_order_gain" in pad and pad["order"] != 2:
+            raise SceneError(f"paddle.second_order_gain: scales Madsen's second-order "
+                             f"motion, which a paddle of order {pad['order']} does not have "
+                             f"(paddle.order: 2)")
 
 
 def load(path):

@@ -99,8 +99,9 @@ class Physics:
 class PaddleSection:
     """The piston wavemaker (`isph.paddle`): its rest position ``x`` (m), the target wave
     height (m), period (s) and depth at the paddle (m), an explicit ``stroke`` (m) or
-    None, the ramp-up in periods, whether it absorbs, and its order (1, 2 or
-    ``"stream_function"``, as the scene gives it)."""
+    None, the ramp-up in periods, whether it absorbs, its order (1, 2 or
+    ``"stream_function"``, as the scene gives it) and, for order 2, the factor on
+    Madsen's second-order motion (None: 1)."""
 
     x: float
     height: float
@@ -110,6 +111,7 @@ class PaddleSection:
     ramp_periods: float
     absorbing: bool
     order: object
+    second_order_gain: Optional[float] = None
 
 
 @dataclass(frozen=True)

@@ -99,7 +99,8 @@ class Wavemaker(StepPart):
         self.dx = scene.dx
         self.paddle = Paddle(pad.x, pad.height, pad.period, pad.depth, stroke=pad.stroke,
                              ramp_periods=pad.ramp_periods, absorbing=pad.absorbing,
-                             g=scene.gravity, order=pad.order)
+                             g=scene.gravity, order=pad.order,
+                             second_order_gain=pad.second_order_gain or 1.0)
         self.inflow = None  # a `WaterReturn`, when the scene returns landed water
 
     def face_eta(self, particles):

@@ -144,6 +144,43 @@ def test_second_order_motion_is_madsens_transfer_function(kd):
             bound * math.cos(2 * omega * t), abs=1e-12)
 
 
+def test_the_second_order_gain_scales_madsens_motion_and_not_the_bound_harmonic():
+    """``second_order_gain`` g: X = X₁ + g A₂ sin 2ωt after the ramp, its velocity the
+    derivative, the face's target elevation (the bound harmonic, which the wave carries
+    whatever the paddle does) unchanged; the scene takes it for order 2 only, refusing it
+    elsewhere and a non-positive one in one line naming the field."""
+    from isph.paddle import second_order_stroke
+
+    height, period, depth = 0.105, 1.4, 0.28
+    omega = 2 * math.pi / period
+    a2 = second_order_stroke(height, period, depth)
+    p = Paddle(0.0, height, period, depth, ramp_periods=2, order=2, second_order_gain=2.1)
+    madsen = Paddle(0.0, height, period, depth, ramp_periods=2, order=2)
+    first = Paddle(0.0, height, period, depth, ramp_periods=2, order=1)
+    for t in (2.5 * period, 3.1 * period, 4.77 * period):
+        assert p.target_position(t) - first.target_position(t) == pytest.approx(
+            2.1 * a2 * math.sin(2 * omega * t), abs=1e-12)
+        assert p.target_velocity(t) - first.target_velocity(t) == pytest.approx(
+            2.1 * a2 * 2 * omega * math.cos(2 * omega * t), abs=1e-12)
+        assert p.target_eta(t) == madsen.target_eta(t)
+    d = flume().data
+    ok = scene_mod.from_dict(copy_with_paddle(d, order=2, second_order_gain=2.1))
+    assert ok.paddle.second_order_gain == 2.1
+    assert scene_mod.from_dict(copy_with_paddle(d, order=2)).paddle.second_order_gain is None
+    for paddle, message in (
+            ({"order": 2, "second_order_gain": 0}, "paddle.second_order_gain: 0 is less "
+             "than or equal to the minimum of 0"),
+            ({"order": 1, "second_order_gain": 2.0}, "paddle.second_order_gain: scales "
+             "Madsen's second-order motion, which a paddle of order 1 does not have "
+             "(paddle.order: 2)"),
+            ({"height": 0.04, "period": 1.0, "second_order_gain": 2.0},
+             "paddle.second_order_gain: scales Madsen's second-order motion, which a "
+             "paddle of order 1 does not have (paddle.order: 2)")):
+        with pytest.raises(scene_mod.SceneError) as err:
+            scene_mod.from_dict(copy_with_paddle(d, **paddle))
+        assert str(err.value) == message
+
+
 def test_second_order_velocity_is_the_derivative_of_the_position():
     p = Paddle(-5.12, 0.105, 1.4, 0.28, ramp_periods=2, order=2)
     h = 1e-6

@@ -134,6 +134,8 @@ properties:
       # motion of Fenton's wave (isph.paddle.stream_function_motion). Without it: 2 where
       # the Ursell number exceeds isph.paddle.SECOND_ORDER_URSELL (and no stroke is given)
       order: {enum: [1, 2, stream_function]}
+      # order 2 only: a measured factor on Madsen's A2 (isph.paddle), 1 without it
+      second_order_gain: {type: number, exclusiveMinimum: 0, maximum: 4}
   gauges:
     type: array
     default: []

@@ -20,7 +20,7 @@ along the gauges.
 
     python -m tests.validation.paddle_beat ORDER [dx] [window_start_s] [--save FILE.npz]
         [--surface] [--periods N] [--length L] [--span S] [--gauges N] [--dt-max DT]
-        [--shift-surface none|tangential] [--designs] [--seeds S …]
+        [--shift-surface none|tangential] [--designs] [--seeds S …] [--second-order-gain G]
     python -m tests.validation.paddle_beat ORDER [dx] [window_start_s] --load FILE.npz
         [--periods N]
 
@@ -36,7 +36,9 @@ largest time step, s, the scene's default 2 ms unless given; ``--shift-surface``
 `shifting.surface` alone, without ``--surface``'s collisions and clipping;
 ``--designs``: the ``free_surface`` and ``shifting`` sections as the design files declare
 them; ``--seeds``: one run a seed, the lattice perturbed as a repeat's (scene key
-``seed``), and the spread at 0, ½ and 1 span over the runs with its interval; with
+``seed``), and the spread at 0, ½ and 1 span over the runs with its interval;
+``--second-order-gain``: the paddle's ``second_order_gain`` (ORDER 2), the factor on
+Madsen's A₂; with
 ``--save``, one file a seed, FILE-seedS.npz; ``--load``: the statistics of a file that
 ``--save`` wrote, over the window given, without a run; ORDER must be the file's, dx
 is the file's.)
@@ -64,7 +66,7 @@ def beat_length(ref):
 
 
 def flume(order, dx, gauges_x, duration, surface=False, length=LENGTH, dt_max=None,
-          shift_surface=None, designs=False, seed=None):
+          shift_surface=None, designs=False, seed=None, gain=None):
     t3 = 3 * dx
     extra = {} if dt_max is None else {"time_step": {"dt_max": dt_max}}
     if seed is not None:
@@ -76,6 +78,10 @@ def flume(order, dx, gauges_x, duration, surface=False, length=LENGTH, dt_max=No
         extra.update(zip(("free_surface", "shifting"), sections("designs", surface=True)))
     if shift_surface is not None:
         extra["shifting"] = {**extra.get("shifting", {}), "surface": shift_surface}
+    paddle = {"x": 0.0, "height": H, "period": T, "depth": D, "ramp_periods": 2,
+              "order": order}
+    if gain is not None:
+        paddle["second_order_gain"] = gain
     return scene_mod.from_dict({**extra,
         "name": f"beat-order-{order}", "dx": dx, "duration": duration,
         "output_interval": duration, "gauge_interval": 0.01,
@@ -83,8 +89,7 @@ def flume(order, dx, gauges_x, duration, surface=False, length=LENGTH, dt_max=No
         "fluid_regions": [{"box": [0.0, 0.0, length, D]}],
         "solids": [{"polygon": [[-0.2, -t3], [length + t3, -t3], [length + t3, 0.75],
                                 [length, 0.75], [length, 0.0], [-0.2, 0.0]]}],
-        "paddle": {"x": 0.0, "height": H, "period": T, "depth": D, "ramp_periods": 2,
-                   "order": order},
+        "paddle": paddle,
         "gauges": [{"name": f"g{x:.2f}", "x": x} for x in gauges_x]})
 
 
@@ -96,7 +101,7 @@ def spread(values):
 
 def main(order, dx=0.02, start=7.0, save=None, surface=False, periods=3, length=None,
          span=None, n_gauges=N_GAUGES, dt_max=None, shift_surface=None, designs=False,
-         seeds=(None,)):
+         seeds=(None,), gain=None):
     """One run a seed (None: the lattice as drawn); with more than one, the issue's
     measure over the runs: the spread of the mean period's H over the gauges at 0, ½ and
     1 span (n_gauges odd), the free second harmonic over the bound one and the first
@@ -107,7 +112,7 @@ def main(order, dx=0.02, start=7.0, save=None, surface=False, periods=3, length=
         return f"{save.removesuffix('.npz')}-seed{seed}.npz"
 
     runs = [run(order, dx, start, saved(seed), surface, periods, length, span, n_gauges,
-                dt_max, shift_surface, designs, seed) for seed in seeds]
+                dt_max, shift_surface, designs, seed, gain) for seed in seeds]
     if len(runs) > 1:
         from scipy.stats import ttest_1samp
         print(f"over {len(runs)} runs (seeds {', '.join(map(str, seeds))}):")
@@ -121,12 +126,12 @@ def main(order, dx=0.02, start=7.0, save=None, surface=False, periods=3, length=
 
 
 def run(order, dx, start, save, surface, periods, length, span, n_gauges, dt_max,
-        shift_surface, designs, seed):
+        shift_surface, designs, seed, gain=None):
     """One flume: prints the gauges' statistics; returns the measures `main` sums up."""
     span = beat_length(waves.fenton(H, T, D)) if span is None else span
     xs = [1.0 + i * span / (n_gauges - 1) for i in range(n_gauges)]
     sim = Simulation(flume(order, dx, xs, start + periods * T + 0.2, surface,
-                           length or LENGTH, dt_max, shift_surface, designs, seed),
+                           length or LENGTH, dt_max, shift_surface, designs, seed, gain),
                      progress=False)
     rec = GaugeRecord()
     sim.run(rec)
@@ -233,6 +238,7 @@ if __name__ == "__main__":
     cli.add_argument("--designs", action="store_true")
     cli.add_argument("--seeds", type=int, nargs="+", default=[None])
     cli.add_argument("--load", default=None)
+    cli.add_argument("--second-order-gain", type=float, default=None)
     a = cli.parse_args()
     if a.load:  # the statistics of saved records, without a run
         saved = np.load(a.load)
@@ -243,4 +249,4 @@ if __name__ == "__main__":
                list(saved["x"]), a.start, a.periods)
         raise SystemExit
     main(a.order, a.dx, a.start, a.save, a.surface, a.periods, a.length, a.span, a.gauges,
-         a.dt_max, a.shift_surface, a.designs, a.seeds)
+         a.dt_max, a.shift_surface, a.designs, a.seeds, a.second_order_gain)
