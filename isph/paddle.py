@@ -38,16 +38,18 @@ The ramp enters squared, as an amplitude squared does. (With ``stroke`` given, H
 stroke's first-order wave m₁ S.) Where it matters: the bound harmonic is about U/105 of
 the first one in shallow water (U = H L²/d³, the Ursell number), so the default order is 2
 where U exceeds `SECOND_ORDER_URSELL` = 5 (a bound harmonic of 5 % and more), 1 below.
-Beyond U ≈ 26 Stokes' second-order theory itself no longer holds (`STOKES_URSELL_LIMIT`):
-the correction still removes most of the free harmonic there, but not all of it.
+Beyond U ≈ 26 Stokes' second-order theory itself no longer holds (`STOKES_URSELL_LIMIT`),
+and near it the correction removes only part of the free harmonic (about half for the
+paper's wave, U = 21).
 
 The free second harmonic is linear in X₂ (the paddle's own transfer at 2ω), so the motion
 that cancels it can be measured where the theory falls short: with F₁ the free wave of the
 first-order motion and ΔF what Madsen's A₂ adds to it (complex amplitudes, the two
-runs' least-squares split over gauges along the flume), A₂ times −F₁/ΔF cancels it. For
-the paper's wave (U = 21) at dx = 0.01 m that factor is about 2 (``second_order_gain``,
-a scene key; docs/validation.md, the beat): Madsen's A₂ removes about half of the free
-wave there, and twice it nearly all of it.
+runs' least-squares split over gauges along the flume), A₂ times −F₁/ΔF cancels it (a
+real factor, where its phase is small). For
+the paper's wave at dx = 0.01 m that factor is about 2 (``second_order_gain``, a scene
+key; docs/validation.md, the beat): twice Madsen's A₂ removes nearly all of the free wave
+there.
 
 Stream function (``order`` "stream_function", opt-in; Zhang & Schäffer 2007). Beyond
 Stokes' second order the bound harmonics are those of the fully nonlinear wave: the
