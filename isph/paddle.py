@@ -46,10 +46,9 @@ The free second harmonic is linear in X₂ (the paddle's own transfer at 2ω), s
 that cancels it can be measured where the theory falls short: with F₁ the free wave of the
 first-order motion and ΔF what Madsen's A₂ adds to it (complex amplitudes, the two
 runs' least-squares split over gauges along the flume), A₂ times −F₁/ΔF cancels it (a
-real factor, where its phase is small). For
-the paper's wave at dx = 0.01 m that factor is about 2 (``second_order_gain``, a scene
-key; docs/validation.md, the beat): twice Madsen's A₂ removes nearly all of the free wave
-there.
+real factor, where its phase is small). For the paper's wave at dx = 0.01 m that factor
+is about 2 (``second_order_gain``, a scene key; docs/validation.md, the beat): twice
+Madsen's A₂ removes nearly all of the free wave there.
 
 Stream function (``order`` "stream_function", opt-in; Zhang & Schäffer 2007). Beyond
 Stokes' second order the bound harmonics are those of the fully nonlinear wave: the
