@@ -144,6 +144,11 @@ def _check_consistency(d):
         mid_depth = max(r["box"][3] for r in d["fluid_regions"]) - 0.5 * pad["depth"]
         if _inside_any(pad["x"] + 0.5 * d["dx"], mid_depth, solids):
             raise SceneError(f"paddle.x: {pad['x']} puts the paddle's face inside a solid")
+        order = _paddle_order(pad, abs(float(d["gravity"])))
+        if "second_order_gain" in pad and order != 2:
+            raise SceneError(f"paddle.second_order_gain: scales Madsen's second-order "
+                             f"motion, which a paddle of order {order} does not have "
+                             f"(paddle.order: 2)")
         _check_paddle_travel(pad, d, mid_depth, solids)
     ot = d.get("overtopping")
     for key in ("x", "z_min"):
@@ -461,10 +466,6 @@ def _fill_paddle_order(d):
     pad = d.get("paddle")
     if pad:
         pad["order"] = _paddle_order(pad, abs(float(d["gravity"])))
-        if "second_order_gain" in pad and pad["order"] != 2:
-            raise SceneError(f"paddle.second_order_gain: scales Madsen's second-order "
-                             f"motion, which a paddle of order {pad['order']} does not have "
-                             f"(paddle.order: 2)")
 
 
 def load(path):
