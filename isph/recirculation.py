@@ -7,16 +7,28 @@ design that overtops more. A laboratory keeps its level with a return pump; here
 landed water goes into a return pipe and is pumped back through the paddle face, where it
 disturbs the wave least: as a slow inflow, the paddle's mean position moving forward by
 
-    U_r = q_r / h   (m/s),   q_r(t) = Σ_i V_i / τ  over the batches i with t_i < t < t_i + τ,
+    U_r = q_r / h   (m/s),   q_r(t) = 2 M_τ(t) − M_2τ(t),
+    M_w(t) = Σ_i V_i / w  over the batches i with t_i < t < t_i + w,
 
-on top of its wave motion, h the depth of water at the face (m): each batch V_i (m², per
-metre of width) that landed at t_i is pumped back at the constant rate V_i/τ over the
-time scale τ of one wave period (a moving average of the landings over the last period).
-Overtopping comes in one pulse a wave, so this pump's flow is steady when the waves are,
-and it has no part at the wave's frequency or its harmonics that would beat with the
-generated wave; it holds on average half a period's landings (a mean delay of τ/2).
-(A pipe emptying as e^{−t/τ} with the same τ, the return before 2026-12-22, held twice as
-much, a whole period's, and passed 16 % of each wave's pulse on at the wave frequency.)
+on top of its wave motion, h the depth of water at the face (m), each batch V_i (m², per
+metre of width) landed at t_i, and τ one wave period: M_w is the moving average of the
+landings over the last w seconds. q_r is the landing rate of the present, extrapolated
+along a straight line through the means over the last period and the last two, centred
+τ/2 and τ ago. Its response to one batch puts back 1.5 V_i, spread evenly over the first
+period after it landed and −0.5 V_i over the second: the pump runs ahead of the landings
+and then gives the lead back, and each batch is back in full 2τ after it landed.
+
+Overtopping comes in one pulse a wave, so this pump's flow is steady when the waves are
+(V/τ, `RESPONSE`'s two windows both average a whole number of periods), with no part at
+the wave's frequency or its harmonics that would beat with the generated wave, and it
+has no mean delay: under a steady overtopping the pipe holds nothing on average (between
++V/2 and −V/2 over a period; below zero it is ahead, the water it has put back not yet
+landed, as a laboratory's pump draws on the sump behind the structure). The pumps with a
+response of one sign that pass nothing at those frequencies hold at least half a
+period's landings, a mean delay of τ/2: the one-period moving average, the return from
+2026-12-22 to 2026-12-25, held 1.4–1.8 mm of the sloping design's flume level at
+dx = 0.02 m (docs/validation.md). A pipe emptying as e^{−t/τ}, the return before that,
+held a whole period's and passed 16 % of each wave's pulse on at the wave frequency.
 A steady overtopping discharge q needs a mean flow q/h along the flume towards the
 structure whichever way the water is given back; this is that flow.
 
@@ -24,17 +36,25 @@ Each time the forward offset reaches a spacing dx, a column of fluid particles i
 the spacing in front of the paddle, where the paddle's front layer stood, up to the level
 of the water beside it, and the paddle steps back by dx: the column takes the place the
 paddle's forward motion made, so the level is unchanged by it and the paddle's mean
-position stays within about a spacing of its own. The column's particles are landed ones
-(their ids, first landed first), so the particle ids of a run stay those it started with.
+position stays within about a spacing of its own while landed particles are waiting.
+The column's particles are landed ones (their ids, first landed first), so the particle
+ids of a run stay those it started with; while the pump is ahead of the landings the
+column waits for them, and the paddle stands forward by what it has pumped ahead.
 
 The books: landed volume = returned volume + volume in the pipe, at every step (m², per
-metre of crest); the returned volume is what the paddle's forward motion has displaced,
-q_r integrated exactly over each step, and each batch is back in full τ after it landed.
+metre of crest); the returned volume is what the paddle's motion has displaced, q_r
+integrated exactly over each step.
 """
 
 import math
 
 import numpy as np
+
+
+# The pump's flow as moving averages of the landings: (weight, width in time scales τ),
+# each batch spread evenly over a window's width. Twice the mean over the last period
+# less the mean over the last two: the landing rate extrapolated to the present.
+RESPONSE = ((2.0, 1.0), (-1.0, 2.0))
 
 
 class ReturnFlow:
@@ -53,7 +73,10 @@ class ReturnFlow:
         # the batches still being pumped back: landing time (s), volume (m²)
         self.batch_t = []
         self.batch_volume = []
-        self.waiting = 0.0    # their sum (m²)
+        # per window of RESPONSE: the first batch still within it, and the sum of the
+        # batches from there on (m²)
+        self.start = [0] * len(RESPONSE)
+        self.waiting = [0.0] * len(RESPONSE)
 
     @property
     def landed_volume(self):
@@ -62,7 +85,8 @@ class ReturnFlow:
 
     @property
     def pipe_volume(self):
-        """Volume landed and not yet pumped back, m²."""
+        """Volume landed and not yet pumped back, m² (below zero while the pump is ahead
+        of the landings)."""
         return self.landed_volume - self.returned_volume
 
     def land(self, ids):
@@ -72,21 +96,22 @@ class ReturnFlow:
             return
         self.queue.extend(ids)
         self.n_landed += len(ids)
+        volume = len(ids) * self.particle_volume
         self.batch_t.append(self.t)
-        self.batch_volume.append(len(ids) * self.particle_volume)
-        self.waiting += len(ids) * self.particle_volume
+        self.batch_volume.append(volume)
+        self.waiting = [w + volume for w in self.waiting]
 
     def pump(self, dt, depth):
-        """The paddle's inflow velocity (m/s) over the next step of dt (s) for a depth of
-        water ``depth`` (m) at its face: each batch in the pipe gives up its volume over
-        the step at the rate V_i/τ, for as much of the step as lies within τ of its
-        landing, and that volume is what the paddle's forward motion displaces. With no
-        water at the face the pump waits: the batches' schedules move on by dt.
+        """The paddle's inflow velocity (m/s, below zero while the pump gives back its
+        lead) over the next step of dt (s) for a depth of water ``depth`` (m) at its
+        face. With no water at the face the pump waits: the batches' schedules move on
+        by dt.
 
-        Every batch waiting landed before the step (t_i ≤ t), so the step returns
-        (Σ_i V_i · dt − Σ_{t_i + τ < t + dt} V_i (t + dt − t_i − τ)) / τ: the sum of what is
-        waiting, kept as batches land and leave, less the part of the step after each
-        finishing batch is back, the batches in landing order (O(1) a step)."""
+        Every batch landed before the step (t_i ≤ t), so the moving average over a window
+        of width w returns (Σ_i V_i · dt − Σ_{t_i + w < t + dt} V_i (t + dt − t_i − w)) / w
+        over the step: the sum over the batches still within the window, kept as batches
+        land and leave it, less the part of the step after each batch leaves it (O(1) a
+        step); the step's volume is the windows' weighted sum."""
         if not self.batch_t:
             self.t += dt
             return 0.0
@@ -94,23 +119,27 @@ class ReturnFlow:
             self.batch_t = [t + dt for t in self.batch_t]
             self.t += dt
             return 0.0
-        tau, t1 = self.time_scale, self.t + dt
-        over = 0.0
-        n_done = 0
-        for tb, vb in zip(self.batch_t, self.batch_volume):
-            if tb + tau >= t1:
-                break
-            over += vb * (t1 - tb - tau)
-            n_done += 1
-        volume = (self.waiting * dt - over) / tau
+        t1, n = self.t + dt, len(self.batch_t)
+        volume = 0.0
+        for k, (weight, width) in enumerate(RESPONSE):
+            span = width * self.time_scale
+            i, over = self.start[k], 0.0
+            while i < n and self.batch_t[i] + span < t1:
+                over += self.batch_volume[i] * (t1 - self.batch_t[i] - span)
+                i += 1
+            volume += weight * (self.waiting[k] * dt - over) / span
+            if i > self.start[k]:
+                self.waiting[k] = (self.waiting[k] - math.fsum(
+                    self.batch_volume[self.start[k]:i])) if i < n else 0.0
+                self.start[k] = i
         self.t = t1
-        if n_done:
-            self.waiting -= math.fsum(self.batch_volume[:n_done])
-            del self.batch_t[:n_done]
-            del self.batch_volume[:n_done]
+        gone = min(self.start)
+        if gone:
+            del self.batch_t[:gone]
+            del self.batch_volume[:gone]
+            self.start = [s - gone for s in self.start]
         if not self.batch_t:  # the last batch out leaves nothing behind, not a round-off
             volume = self.pipe_volume
-            self.waiting = 0.0
         self.returned_volume += volume
         return volume / (dt * depth)
 
@@ -130,21 +159,24 @@ class ReturnFlow:
                 "return_t": self.t,
                 "return_batch_t": np.array(self.batch_t, dtype=np.float64),
                 "return_batch_volume": np.array(self.batch_volume, dtype=np.float64),
-                "return_waiting": self.waiting}
+                "return_start": np.array(self.start, dtype=np.int64),
+                "return_waiting": np.array(self.waiting, dtype=np.float64)}
 
     def restore(self, st):
         self.n_landed = int(st["return_landed"])
         self.n_inserted = int(st["return_inserted"])
         self.returned_volume = float(st["return_volume"])
         self.queue = [int(i) for i in st["return_queue"]]
-        if "return_t" in st:
+        if "return_start" in st:
             self.t = float(st["return_t"])
             self.batch_t = [float(t) for t in st["return_batch_t"]]
             self.batch_volume = [float(v) for v in st["return_batch_volume"]]
-            # the running sum as it was, not summed again: a resumed run keeps its bits
-            self.waiting = float(st["return_waiting"])
-        else:  # a checkpoint of the exponential pipe: what it held is pumped from now
-            self.t = 0.0
+            # the running sums as they were, not summed again: a resumed run keeps its bits
+            self.start = [int(s) for s in st["return_start"]]
+            self.waiting = [float(w) for w in st["return_waiting"]]
+        else:  # a checkpoint of an earlier pump: what it held is one batch from now
+            self.t = float(st.get("return_t", 0.0))
             held = self.pipe_volume
-            self.batch_t, self.batch_volume = ([0.0], [held]) if held > 0.0 else ([], [])
-            self.waiting = math.fsum(self.batch_volume)
+            self.batch_t, self.batch_volume = ([self.t], [held]) if held > 0.0 else ([], [])
+            self.start = [0] * len(RESPONSE)
+            self.waiting = [math.fsum(self.batch_volume)] * len(RESPONSE)

@@ -1,5 +1,6 @@
 """The return pipe of `isph.recirculation`: its books balance at every step, each batch
-comes back evenly over the time scale, a landing every period comes back as a steady flow, the paddle's inflow displaces exactly what it pumps, and landed
+comes back by the pump's schedule, a landing every period comes back as a steady flow
+with no mean delay, the paddle's inflow displaces exactly what it pumps, and landed
 particles re-enter first landed first."""
 
 import numpy as np
@@ -12,48 +13,62 @@ from isph.recirculation import ReturnFlow
 VOLUME = 4e-4  # m² per particle (dx = 0.02 m)
 
 
-def test_the_books_balance_and_each_batch_returns_evenly_over_the_time_scale():
+def returned_fraction(s, tau):
+    """The part of one batch pumped back s seconds after it landed: 1.5 of it evenly over
+    the first period, then 0.5 of it taken back evenly over the second (twice the
+    one-period moving average less the two-period one, each spreading the batch evenly
+    over its width)."""
+    return (2.0 * min(max(s / tau, 0.0), 1.0)
+            - min(max(s / (2.0 * tau), 0.0), 1.0))
+
+
+def test_the_books_balance_and_each_batch_comes_back_by_the_pumps_schedule():
     tau, dt, depth = 1.4, 0.002, 0.28
     pipe = ReturnFlow(VOLUME, time_scale=tau)
     displaced = 0.0
     landed_at = {10: 7, 11: 7, 400: 7}  # step: particles landed at the end of that step
-    for step in range(1500):
+    lowest = 0.0
+    for step in range(2000):
         u = pipe.pump(dt, depth)  # step `step` runs from step·dt to (step + 1)·dt
         displaced += u * dt * depth
         t = (step + 1) * dt
-        # every batch goes back at its volume over τ a second, from the end of its step
-        expected = sum(n * VOLUME * min(max((t - (s + 1) * dt) / tau, 0.0), 1.0)
+        # every batch from the end of its step: 1.5 of it back by τ, all of it by 2τ
+        expected = sum(n * VOLUME * returned_fraction(t - (s + 1) * dt, tau)
                        for s, n in landed_at.items() if s < step)
         assert pipe.returned_volume == pytest.approx(expected, rel=0, abs=1e-15)
         assert pipe.landed_volume == pytest.approx(pipe.returned_volume + pipe.pipe_volume,
                                                    rel=0, abs=1e-15)
-        assert pipe.pipe_volume >= 0.0
+        lowest = min(lowest, pipe.pipe_volume)
         if step in landed_at:
             pipe.land(range(step * 10, step * 10 + landed_at[step]))
+    # ahead of the landings at times, by less than half of what had landed
+    assert -0.5 * 21 * VOLUME < lowest < -0.25 * 21 * VOLUME
     # what the paddle's inflow displaced is what left the pipe
     assert displaced == pytest.approx(pipe.returned_volume, rel=1e-12)
     assert pipe.n_landed == 21 and pipe.landed_volume == pytest.approx(21 * VOLUME)
-    # the last batch landed at 0.802 s: 1.4 s later, at 2.202 s, it is all back
-    assert 1500 * dt > 0.802 + tau and pipe.pipe_volume == 0.0 and not pipe.batch_t
+    # the last batch landed at 0.802 s: 2.8 s later, at 3.602 s, it is all back
+    assert 2000 * dt > 0.802 + 2 * tau and pipe.pipe_volume == 0.0 and not pipe.batch_t
 
 
-def test_the_same_landing_every_period_comes_back_as_a_steady_flow():
-    """One batch a wave period (overtopping's pulse per wave): after the first period the
-    pump's flow is constant, V/τ, with nothing at the wave's frequency, and it holds half
-    a batch on average (a mean delay of τ/2)."""
+def test_the_same_landing_every_period_comes_back_as_a_steady_flow_without_delay():
+    """One batch a wave period (overtopping's pulse per wave): after the first two
+    periods the pump's flow is constant, V/τ, with nothing at the wave's frequency, and
+    the pipe holds nothing on average (no mean delay), between +V/2 just after a landing
+    and −V/2 just before the next."""
     tau, dt, depth, per_step = 1.4, 0.002, 0.28, 700  # 700 steps = one period
     pipe = ReturnFlow(VOLUME, time_scale=tau)
     flows, held = [], []
-    for step in range(6 * per_step):
+    for step in range(8 * per_step):
         flows.append(pipe.pump(dt, depth) * depth)  # m²/s
         held.append(pipe.pipe_volume)
         if step % per_step == 123:
             pipe.land(range(10))
-    flows, held = np.array(flows[2 * per_step:]), np.array(held[2 * per_step:])
+    flows, held = np.array(flows[3 * per_step:]), np.array(held[3 * per_step:])
     batch = 10 * VOLUME
     np.testing.assert_allclose(flows, batch / tau, rtol=1e-9)
-    assert held.mean() == pytest.approx(batch / 2, rel=2e-3)
-    assert held.max() <= batch * (1 + 1e-12)
+    assert abs(held.mean()) <= batch * 1e-3  # a step's worth of the sawtooth, 1/700
+    assert held.max() <= batch / 2 + 1e-13 and held.min() >= -batch / 2 - 1e-13
+    assert held.max() > 0.49 * batch and held.min() < -0.49 * batch
 
 
 def test_landed_particles_re_enter_first_landed_first():
@@ -77,17 +92,24 @@ def test_landed_particles_re_enter_first_landed_first():
     assert again.waiting == pipe.waiting and again.batch_t == pipe.batch_t
 
 
-def test_a_checkpoint_of_the_exponential_pipe_is_pumped_back_over_one_time_scale():
-    """A checkpoint written before the pump kept its batches (no schedule in it): what the
-    pipe held is one batch from the restart, back in full τ later."""
-    old = {"return_landed": 10, "return_inserted": 0, "return_volume": 6 * VOLUME,
-           "return_queue": list(range(10))}
+@pytest.mark.parametrize("old", [
+    # the exponential pipe's: no schedule in it
+    {"return_landed": 10, "return_inserted": 0, "return_volume": 6 * VOLUME,
+     "return_queue": list(range(10))},
+    # the one-period moving average's: its batches and one running sum
+    {"return_landed": 10, "return_inserted": 0, "return_volume": 6 * VOLUME,
+     "return_queue": list(range(10)), "return_t": 3.0,
+     "return_batch_t": np.array([2.5]), "return_batch_volume": np.array([4 * VOLUME]),
+     "return_waiting": 4 * VOLUME}], ids=["exponential", "moving_average"])
+def test_a_checkpoint_of_an_earlier_pump_is_pumped_back_as_one_batch(old):
+    """A checkpoint written by an earlier pump: what its pipe held is one batch landed
+    at the restart, back by this pump's schedule, and the books still balance."""
     pipe = ReturnFlow(VOLUME, time_scale=1.0)
     pipe.restore(old)
     assert pipe.pipe_volume == pytest.approx(4 * VOLUME)
     back = sum(pipe.pump(0.01, 0.28) * 0.01 * 0.28 for _ in range(50))  # 0.5 τ
-    assert back == pytest.approx(2 * VOLUME, rel=1e-12)
-    for _ in range(51):
+    assert back == pytest.approx(4 * VOLUME * returned_fraction(0.5, 1.0), rel=1e-12)
+    for _ in range(151):
         pipe.pump(0.01, 0.28)
     assert pipe.pipe_volume == 0.0 and pipe.returned_volume == pytest.approx(10 * VOLUME)
 

@@ -120,8 +120,9 @@ def test_the_return_keeps_the_books_in_the_flow(runs):
     none is lost and none made twice. The water pumped back, the paddle's forward
     displacement times the depth at its face, is the volume of the particles put back to
     within one column in front of the paddle, since a column goes in each time the
-    paddle has moved a spacing forward. (Measured 2026-12-24, sloping: 103 particles
-    landed, 71 put back, 0.0317 m³/m pumped against their 0.0284.)"""
+    paddle has moved a spacing forward, or waits for landed particles while the pump is
+    ahead of the landings. (Measured 2026-12-25, sloping: 104 particles landed, 94 put
+    back, 0.0397 m³/m pumped against their 0.0376.)"""
     for name, (_, sim, n_fluid) in runs.items():
         meta = sim.metadata()
         assert meta["overtopping_return"] == "recirculate", name
