@@ -56,10 +56,11 @@ paddle moves as the water column under Fenton's wave in Goring's flux method, it
 harmonic scaled to Biesel's full dispersion (`stream_function_motion`), and the
 absorber's target is Fenton's surface at the moving face.
 
-Return flow (`offset`): the paddle's mean position can be moved forward by an inflow
-velocity (m/s) on top of its motion, which is how the flume is given back the water that
-has overtopped (`isph.recirculation`); `step_back` moves it back by a spacing when a
-column of returned water is put in front of it.
+Return flow (`offset`): the paddle's mean position can be moved by an inflow velocity
+(m/s) on top of its motion, forward as the flume is given back the water that has
+overtopped and back while the pump gives back its lead (`isph.recirculation`);
+`step_back` moves it back by a spacing when a column of returned water is put in front
+of it.
 """
 
 import math

@@ -29,8 +29,11 @@ period's landings, a mean delay of τ/2: the one-period moving average, the retu
 2026-12-22 to 2026-12-25, held 1.4–1.8 mm of the sloping design's flume level at
 dx = 0.02 m (docs/validation.md). A pipe emptying as e^{−t/τ}, the return before that,
 held a whole period's and passed 16 % of each wave's pulse on at the wave frequency.
-A steady overtopping discharge q needs a mean flow q/h along the flume towards the
-structure whichever way the water is given back; this is that flow.
+Between the harmonics the lead costs a gain: a landing rate that varies slowly, from
+wave to wave or over a wave group, is passed on up to 1.49 times (at 0.34/τ; 1.27 at
+half the wave frequency, 0.43 and less above it), where the moving average passed it at
+most once. A steady overtopping discharge q needs a mean flow q/h along the flume
+towards the structure whichever way the water is given back; this is that flow.
 
 Each time the forward offset reaches a spacing dx, a column of fluid particles is put in
 the spacing in front of the paddle, where the paddle's front layer stood, up to the level
@@ -39,7 +42,10 @@ paddle's forward motion made, so the level is unchanged by it and the paddle's m
 position stays within about a spacing of its own while landed particles are waiting.
 The column's particles are landed ones (their ids, first landed first), so the particle
 ids of a run stay those it started with; while the pump is ahead of the landings the
-column waits for them, and the paddle stands forward by what it has pumped ahead.
+column waits for them, and the paddle stands forward by what it has pumped ahead. Where
+a column went in from the lead and the pump then gives the lead back (a small landing
+after a large one), the paddle stands behind its own position by what it gives back,
+until the pump catches up; the scene's check of the paddle's travel does not count this.
 
 The books: landed volume = returned volume + volume in the pipe, at every step (m², per
 metre of crest); the returned volume is what the paddle's motion has displaced, q_r

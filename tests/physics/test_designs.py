@@ -120,9 +120,9 @@ def test_the_return_keeps_the_books_in_the_flow(runs):
     none is lost and none made twice. The water pumped back, the paddle's forward
     displacement times the depth at its face, is the volume of the particles put back to
     within one column in front of the paddle, since a column goes in each time the
-    paddle has moved a spacing forward, or waits for landed particles while the pump is
-    ahead of the landings. (Measured 2026-12-25, sloping: 104 particles landed, 94 put
-    back, 0.0397 m³/m pumped against their 0.0376.)"""
+    paddle has moved a spacing forward, and by what the pump is ahead of the landings
+    (the pipe below zero), for which the column waits. (Measured 2026-12-25, sloping: 104
+    particles landed, 94 put back, 0.0397 m³/m pumped against their 0.0376.)"""
     for name, (_, sim, n_fluid) in runs.items():
         meta = sim.metadata()
         assert meta["overtopping_return"] == "recirculate", name
@@ -135,4 +135,5 @@ def test_the_return_keeps_the_books_in_the_flow(runs):
         paddle = sim.scene.section("paddle")
         column = dx * (paddle["depth"] + paddle["height"])
         put_back = meta["particles_returned"] * dx * dx
-        assert abs(meta["returned_volume_m2"] - put_back) <= column, (name, meta)
+        lead = max(0.0, -meta["return_pipe_volume_m2"])
+        assert abs(meta["returned_volume_m2"] - put_back) <= column + lead, (name, meta)
