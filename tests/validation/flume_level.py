@@ -11,12 +11,22 @@ position less its target motion and the return's offset, mm, and as a level over
 flume); the flume's mean level from its water (the drift's level less the missing
 water's, exact: the run's books, without a gauge's noise); and at the level gauge the
 issue's measure, the last three periods' mean level less that of periods 2–5, with its
-95 % interval over the periods (and the same measure on the flume's mean level).
+95 % interval over the periods (and the same measure on the flume's mean level). In the
+design's own flume it also prints the deficit that the onset of overtopping makes in a
+flume whose paddle absorbs long waves while the return comes in at the paddle,
+q / (2 √(g d)), q the mean overtopping rate from the first overtopping to the end
+(docs/validation.md, "The level's two long waves").
 
     python -m tests.validation.flume_level [design] [duration_s] [short|full] [dx]
+        [spring=PERIODS] [long_wave=MM]
 
 (design: porous, vertical or sloping, default sloping; duration default 13 s; default
-short; dx default 0.02 m, the design's own flume only; the design files' steps.)
+short; dx default 0.02 m, the design's own flume only; the design files' steps.) Two
+settings of the absorbing paddle for comparison, neither the designs': ``spring``, the
+time scale of the spring that holds its mean position, in periods (the paddle's is 4);
+``long_wave``, a mean level (mm) taken from the absorber's target, ramped in as the
+ramp squared: the long wave by which the generation sends out the wave's mass
+transport (`tests.validation.face_level` measures it).
 """
 
 import copy
@@ -64,7 +74,7 @@ def level_change(means, first=FIRST, last=LAST):
     return a.mean() - b.mean(), float(ci.low), float(ci.high)
 
 
-def run(design, mode, duration, full=False, dx=0.02):
+def run(design, mode, duration, full=False, dx=0.02, spring=None, long_wave=0.0):
     if full:
         d = scene_mod.load(DESIGN_DIR / f"{design}.yaml").data
         d["dx"] = dx
@@ -74,14 +84,26 @@ def run(design, mode, duration, full=False, dx=0.02):
     d.update(duration=duration, output_interval=duration)
     scene = scene_mod.from_dict(d)
     sim = Simulation(scene, progress=False)
-    rec = LevelRecord(sim.paddle)
+    paddle = sim.paddle
+    if spring is not None:
+        paddle.drift_time = spring * paddle.period
+    if long_wave:
+        target_eta = paddle.target_eta  # this paddle's own, with the mean level taken out
+
+        def lowered(t):
+            return target_eta(t) - paddle._r(t)[0] ** 2 * long_wave
+
+        paddle.target_eta = lowered
+    rec = LevelRecord(paddle)
     sim.run(rec)
     return scene, sim, rec
 
 
-def main(design="sloping", duration=13.0, flume="short", dx=0.02):
+def main(design="sloping", duration=13.0, flume="short", dx=0.02, spring=None,
+         long_wave=0.0):
     for mode in ("none", "recirculate"):
-        scene, sim, rec = run(design, mode, duration, full=flume == "full", dx=dx)
+        scene, sim, rec = run(design, mode, duration, full=flume == "full", dx=dx,
+                              spring=spring, long_wave=long_wave)
         meta = sim.metadata()
         period = float(scene.section("paddle")["period"])
         print(f"{design}, return: {mode}: " + ", ".join(f"{k} {meta[k]}" for k in BOOKS
@@ -128,10 +150,23 @@ def main(design="sloping", duration=13.0, flume="short", dx=0.02):
                 change = flume_level[LAST].mean() - flume_level[FIRST].mean()
                 print(f"  the flume's mean level, the last three periods against periods "
                       f"2-5: {1000 * change:+.2f} mm")
+            first = np.flatnonzero(rec.volume > 0)
+            if first.size and rec.t[-1] > rec.t[first[0]]:
+                rate = rec.volume[-1] / (rec.t[-1] - rec.t[first[0]])
+                print(f"  overtopping from {rec.t[first[0]]:.2f} s at a mean {rate:.5f} "
+                      f"m^2/s: the onset's deficit q/(2 sqrt(g d)) "
+                      f"{1000 * rate / (2 * np.sqrt(abs(scene.gravity) * depth)):.2f} mm")
 
 
 if __name__ == "__main__":
-    main(sys.argv[1] if len(sys.argv) > 1 else "sloping",
-         float(sys.argv[2]) if len(sys.argv) > 2 else 13.0,
-         sys.argv[3] if len(sys.argv) > 3 else "short",
-         float(sys.argv[4]) if len(sys.argv) > 4 else 0.02)
+    args = [a for a in sys.argv[1:] if "=" not in a]
+    settings = dict(a.split("=", 1) for a in sys.argv[1:] if "=" in a)
+    unknown = set(settings) - {"spring", "long_wave"}
+    if unknown:
+        sys.exit(f"flume_level: unknown setting {sorted(unknown)[0]}; spring= or long_wave=")
+    main(args[0] if len(args) > 0 else "sloping",
+         float(args[1]) if len(args) > 1 else 13.0,
+         args[2] if len(args) > 2 else "short",
+         float(args[3]) if len(args) > 3 else 0.02,
+         spring=float(settings["spring"]) if "spring" in settings else None,
+         long_wave=float(settings.get("long_wave", 0.0)) / 1000.0)

@@ -1,0 +1,102 @@
+"""The mean level at the paddle's face under the wave it generates, before anything comes
+back from the structure.
+
+The paddle moves with its target motion only (not absorbing, no return), in the design's
+own flume. Per wave period the script prints the mean of the face's gauge (the
+absorber's own, `isph.step_parts.Wavemaker.face_eta`, 1.5 dx in front of the face), of
+the absorber's target (`Paddle.target_eta`) and of their difference: the mean error
+that an absorbing paddle answers by creeping forward. It prints beside them two mean
+levels of theory:
+
+- the long wave by which a paddle with no mean velocity sends out the wave's mass
+  transport, −M / √(g d), with M the mass transport of Fenton's wave at zero Eulerian
+  mean current (m²/s; by quadrature of raschii's velocities under one wavelength);
+- the wave's set-down, −k H² / (8 sinh 2kd) (Fenton's k).
+
+The first reflection from the structure reaches the face 2 L / √(g d) after the waves
+start (L the paddle's distance to the structure's wall); the script says which periods
+come before it.
+
+    python -m tests.validation.face_level [design] [periods] [dx]
+
+(design: porous, vertical or sloping, default sloping; 4 periods; dx default 0.02 m.)
+"""
+
+import math
+import sys
+
+import numpy as np
+
+from isph import scene as scene_mod
+from isph.simulation import Simulation
+from tests.physics.test_designs import DESIGN_DIR
+
+
+def mass_transport(height, period, depth, g=9.81, columns=200, levels=200):
+    """M (m²/s): the period-mean volume flux under Fenton's wave (raschii, zero Eulerian
+    mean current below the trough), the mean over one wavelength of ∫ u dz from the bed
+    to the surface."""
+    from raschii import FentonWave
+
+    wave = FentonWave(height=height, depth=depth, period=period, N=20, g=g)
+    xs = np.linspace(0.0, 2.0 * math.pi / wave.k, columns, endpoint=False)
+    flux = []
+    for x in xs:
+        top = float(wave.surface_elevation(np.array([x]))[0])
+        z = np.linspace(0.0, top, levels)
+        u = wave.velocity(np.full_like(z, x), z)[:, 0]
+        flux.append(np.trapezoid(u, z))
+    return float(np.mean(flux)), wave.k
+
+
+class FaceRecord:
+    """At each gauge sample: the time (s), the face's η and the absorber's target (m)."""
+
+    def __init__(self, sim):
+        self.sim = sim
+        self.rows = []
+
+    def snapshot(self, t, particles, status=None):
+        pass
+
+    def gauges(self, t, *args, **kwargs):
+        w = self.sim.wavemaker
+        self.rows.append((t, w.face_eta(self.sim.particles), w.paddle.target_eta(t)))
+
+
+def main(design="sloping", periods=4, dx=0.02):
+    d = scene_mod.load(DESIGN_DIR / f"{design}.yaml").data
+    d["dx"] = dx
+    d["overtopping"]["return"] = "none"
+    d["paddle"]["absorbing"] = False
+    pad = d["paddle"]
+    period = float(pad["period"])
+    duration = periods * period
+    d.update(duration=duration, output_interval=duration)
+    scene = scene_mod.from_dict(d)
+    sim = Simulation(scene, progress=False)
+    rec = FaceRecord(sim)
+    sim.run(rec)
+    t, eta, target = np.array(rec.rows).T
+
+    g = abs(scene.gravity)
+    depth, height = float(pad["depth"]), float(pad["height"])
+    m, k = mass_transport(height, period, depth, g)
+    c0 = math.sqrt(g * depth)
+    back = 2.0 * (-float(pad["x"])) / c0
+    print(f"{design}, dx = {dx} m, paddle not absorbing; the first reflection is back at "
+          f"the face after 2 L / sqrt(g d) = {back:.2f} s ({back / period:.1f} periods)")
+    for i in range(periods):
+        s = (t >= i * period) & (t < (i + 1) * period - 1e-9)
+        print(f"  period {i + 1}: the face's mean level {1000 * eta[s].mean():+.2f} mm, "
+              f"the target's {1000 * target[s].mean():+.2f} mm, the difference "
+              f"{1000 * (eta[s] - target[s]).mean():+.2f} mm")
+    print(f"  Fenton's mass transport M = {m:.5f} m^2/s: the long wave -M/sqrt(g d) = "
+          f"{-1000 * m / c0:+.2f} mm; the set-down -kH^2/(8 sinh 2kd) = "
+          f"{-1000 * k * height ** 2 / (8 * math.sinh(2 * k * depth)):+.2f} mm")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1] if len(sys.argv) > 1 else "sloping",
+         int(sys.argv[2]) if len(sys.argv) > 2 else 4,
+         float(sys.argv[3]) if len(sys.argv) > 3 else 0.02)
