@@ -16,6 +16,10 @@
   past the gauges).
 - `probe_pressure`: P at a point, Pa, by kernel interpolation over fluid particles with
   Shepard normalisation, Σ V_b P_b W / Σ V_b W; NaN where no fluid lies within 2h.
+- `still_water_length` and `flume_level`: the flume's mean water level from its water, m:
+  what the absorbing paddle's drift adds and what is missing (overtopped, not yet pumped
+  back), over the length of the still-water surface; the run's books, with no gauge's
+  noise in them.
 """
 
 import numpy as np
@@ -81,3 +85,22 @@ def probe_pressure(x, z, p, px, pz, h):
             if s > 0:
                 out[i] = float((wgt * p[box[near]]).sum() / s)
     return out
+
+
+def still_water_length(fluid_z, still_water_level, dx):
+    """The length (m) of the still-water surface: the fluid particles of the top row (z
+    within a spacing of ``still_water_level``, m) times the spacing ``dx`` (m), the
+    surface each of them stands for. At set-up, before anything moves."""
+    return float(np.count_nonzero(np.asarray(fluid_z) > still_water_level - dx)) * dx
+
+
+def flume_level(paddle_drift, depth, overtopped, returned, length):
+    """The flume's mean water level from its water (m, about the still-water level): the
+    water the absorbing paddle's drift ``paddle_drift`` (m; its face's position less its
+    target motion and the return's offset) pushes in over the ``depth`` (m) at its face,
+    less the water missing, ``overtopped`` (m², the overtopping line's count) less
+    ``returned`` (m², pumped back at the paddle), over the still-water surface's
+    ``length`` (m); NaN without a surface."""
+    if not length > 0:
+        return float("nan")
+    return (paddle_drift * depth - (overtopped - returned)) / length

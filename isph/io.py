@@ -19,6 +19,7 @@ copy of both partial files (synced first) and ``state.npz`` (the solver state, f
 rename, so a run killed while checkpointing still has the previous checkpoint.
 """
 
+import math
 import os
 import platform
 import shlex
@@ -85,6 +86,16 @@ def _flag_attrs(var, names, long_name):
     var.long_name = long_name
 
 
+def _flume_level_variable(ds):
+    """The gauges file's ``flume_level(time)`` (`isph.diagnostics.flume_level`)."""
+    v = ds.createVariable("flume_level", "f8", ("time",), fill_value=np.nan)
+    v.units = "m"
+    v.long_name = ("mean water level of the flume from its water, about the still-water "
+                   "level: the absorbing paddle's drift times the depth at its face, less "
+                   "the overtopped water not yet pumped back, over the still-water "
+                   "surface's length")
+
+
 class RunWriter:
     """Streams one run's particles and gauges to netCDF under temporary names."""
 
@@ -115,6 +126,8 @@ class RunWriter:
                 lines = [previous, history_line(action, command)]
                 ds.history = "\n".join(line for line in lines if line)
             self.n_gauge_samples = self.gds.variables["time"].shape[0]
+            if "flume_level" not in self.gds.variables:  # a checkpoint of an older version
+                _flume_level_variable(self.gds)
             self._small_chunk_caches()
         else:
             for path in self.part.values():
@@ -217,6 +230,7 @@ class RunWriter:
         ret.units = "m2"
         ret.long_name = ("cumulative volume of landed overtopping water pumped back into the "
                          "flume at the paddle, per metre of crest (m3 per m)")
+        _flume_level_variable(ds)
         self.gds = ds
         self.n_gauge_samples = 0
 
@@ -234,14 +248,15 @@ class RunWriter:
         ds.variables["status"][k, :] = status
 
     def gauges(self, t, eta, probe_p, overtopping_volume=0.0, overtopping_rate=0.0,
-               returned_volume=0.0):
-        """Append one sample of the gauges (m), probes (Pa), overtopping and the volume
-        returned to the flume at time t. The samples are kept in memory and written
+               returned_volume=0.0, flume_level=math.nan):
+        """Append one sample of the gauges (m), probes (Pa), overtopping, the volume
+        returned to the flume and the flume's level from its water (m) at time t. The
+        samples are kept in memory and written
         `GAUGE_BLOCK` at a time (and before every checkpoint and at the end): writing
         each sample to its six variables took about 2 ms, a tenth of a step's cost."""
         self._gauge_buffer.append((t, np.asarray(eta, dtype=float),
                                    np.asarray(probe_p, dtype=float), overtopping_volume,
-                                   overtopping_rate, returned_volume))
+                                   overtopping_rate, returned_volume, flume_level))
         if len(self._gauge_buffer) >= GAUGE_BLOCK:
             self._write_gauges()
 
@@ -261,6 +276,7 @@ class RunWriter:
         ds.variables["overtopping_volume"][k0:k1] = [b[3] for b in buf]
         ds.variables["overtopping_rate"][k0:k1] = [b[4] for b in buf]
         ds.variables["returned_volume"][k0:k1] = [b[5] for b in buf]
+        ds.variables["flume_level"][k0:k1] = [b[6] for b in buf]
         self.n_gauge_samples = k1
         buf.clear()
 

@@ -56,6 +56,9 @@ class Simulation:
         self.wavemaker = self._part(step_parts.Wavemaker)
         self.overtopping_line = self._part(step_parts.OvertoppingLine)
         self.water_return = self._part(step_parts.WaterReturn)
+        f = self.particles.kind == FLUID
+        self.still_water_length = diagnostics.still_water_length(
+            self.particles.z[f], scene.still_water_level, scene.dx)  # m
 
     def _part(self, kind):
         return next((p for p in self.parts if isinstance(p, kind)), None)
@@ -130,6 +133,28 @@ class Simulation:
         returned = self.returns.returned_volume if self.returns is not None else 0.0
         return v, rate, returned
 
+    @property
+    def paddle_drift(self):
+        """The absorbing paddle's drift (m): its face's position less its target motion
+        and the return's offset (0 for a paddle that moves as prescribed, and without
+        one)."""
+        p = self.paddle
+        if p is None:
+            return 0.0
+        return p.x - p.target_position(self.t) - p.offset
+
+    @property
+    def flume_level(self):
+        """The flume's mean water level from its water (m, about the still-water level;
+        `diagnostics.flume_level`): the paddle's drift over the depth at its face, less
+        the water overtopped and not yet pumped back, over the still-water surface's
+        length."""
+        overtopped = self.overtopping.volume if self.overtopping is not None else 0.0
+        returned = self.returns.returned_volume if self.returns is not None else 0.0
+        depth = self.scene.paddle.depth if self.scene.paddle is not None else 0.0
+        return diagnostics.flume_level(self.paddle_drift, depth, overtopped, returned,
+                                       self.still_water_length)
+
     def status_by_id(self):
         """Status flag per particle id (ACTIVE, OVERTOPPED, LEFT_DOMAIN) for the outputs:
         overtopped = counted by the overtopping line, whether still simulated or landed."""
@@ -184,7 +209,8 @@ class Simulation:
             while True:
                 if c.t >= c.next_gauge - eps:
                     if writer is not None:
-                        writer.gauges(c.t, *self.gauge_values(), *self.overtopping_sample())
+                        writer.gauges(c.t, *self.gauge_values(), *self.overtopping_sample(),
+                                      self.flume_level)
                     c.next_gauge = next_multiple(c.t, gauge_every)
                 at_end = c.t >= sc.duration - eps
                 if c.t >= c.next_out - eps or (at_end and c.last_out < c.t):

@@ -11,13 +11,15 @@ import yaml
 from isph import __version__, cli, io
 
 CHECK = "cf:1.10"
-# what the checker still says about gauges.nc, all medium priority: the overtopping records
-# and the volume returned to the flume are one series per run (no gauge dimension), which §9.1 reads as points of a timeSeries
+# what the checker still says about gauges.nc, all medium priority: the overtopping records,
+# the volume returned to the flume and the flume's level from its water are one series per
+# run (no gauge dimension), which §9.1 reads as points of a timeSeries
 GAUGES_MEDIUM = {
     "§9.1 Features and feature types": [
         "overtopping_volume is not a timeseries, it is detected as a point",
         "overtopping_rate is not a timeseries, it is detected as a point",
         "returned_volume is not a timeseries, it is detected as a point",
+        "flume_level is not a timeseries, it is detected as a point",
     ],
 }
 

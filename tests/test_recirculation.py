@@ -3,9 +3,12 @@ comes back by the pump's schedule, a landing every period comes back as a steady
 with no mean delay, the paddle's inflow displaces exactly what it pumps, and landed
 particles re-enter first landed first."""
 
+import math
+
 import numpy as np
 import pytest
 
+from isph import diagnostics
 from isph import scene as scene_mod
 from isph.paddle import Paddle
 from isph.recirculation import ReturnFlow
@@ -137,3 +140,29 @@ def test_recirculate_needs_a_paddle(tank_scene):
     with pytest.raises(scene_mod.SceneError) as err:
         scene_mod.from_dict(d)
     assert str(err.value) == "overtopping.return: 'pump' is not one of ['none', 'recirculate']"
+
+
+def test_the_still_water_surface_is_the_top_rows_length():
+    """A flume 1 m long and 0.28 m deep at dx = 0.02 m, its end cut by a 1:1.5 slope from
+    x = 0.5 m at the bed: the still-water surface meets the slope at x = 0.92 m, and the
+    top row of the lattice spans it to within a spacing."""
+    dx = 0.02
+    x, z = np.meshgrid(np.arange(dx / 2, 1.0, dx), np.arange(-0.28 + dx / 2, 0.0, dx))
+    x, z = x.ravel(), z.ravel()
+    wet = x < 0.5 + 1.5 * (z + 0.28)
+    length = diagnostics.still_water_length(z[wet], 0.0, dx)
+    assert abs(length - 0.92) <= dx + 1e-12
+    assert diagnostics.still_water_length(z, 0.0, dx) == pytest.approx(1.0)
+
+
+def test_the_flume_level_rises_with_the_paddles_drift_and_falls_with_the_missing_water():
+    """The books of the flume's level: a paddle 40 mm forward of its motion over a
+    0.28-m deep flume of 5.12 m raises the level by 0.04 × 0.28 / 5.12 = 2.19 mm; 0.010
+    m² overtopped of which 0.004 m² is back lowers it by 0.006 / 5.12 = 1.17 mm."""
+    raised = diagnostics.flume_level(0.04, 0.28, 0.0, 0.0, 5.12)
+    missing = diagnostics.flume_level(0.0, 0.28, 0.010, 0.004, 5.12)
+    assert raised == pytest.approx(0.0021875, rel=1e-12)
+    assert missing == pytest.approx(-0.00117188, rel=1e-5)
+    assert diagnostics.flume_level(0.04, 0.28, 0.010, 0.004, 5.12) == pytest.approx(
+        raised + missing, rel=1e-12)
+    assert math.isnan(diagnostics.flume_level(0.04, 0.28, 0.0, 0.0, 0.0))

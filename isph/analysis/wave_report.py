@@ -21,6 +21,13 @@ Gauges are picked by the ``group`` a scene gives them:
   gives the incident wave as a gauge sees it: mean crest and trough elevations, mean
   crest-to-trough height and first harmonic (``gauge_*``), beside Fenton's (``fenton_*``).
 
+The flume's level from its water (``gauges.nc`` ``flume_level``, `isph.diagnostics.
+flume_level`: the paddle's drift and the water overtopped and not yet pumped back, the
+run's books, without a gauge's noise), over the whole periods of the analysis window:
+its mean ``flume_level_mean_m`` and the lowest and highest of its means per period,
+``flume_level_min_m`` and ``flume_level_max_m`` (m, about the still-water level): the
+freeboard the design was tested at is Rc less that level.
+
 A quantity that the scene's gauges or the record cannot give is NaN.
 """
 
@@ -38,7 +45,8 @@ COLUMNS = (
     "mean_level_end_m", "mean_level_drift_m", "incident_window_start_s",
     "incident_window_end_s", "gauge_crest_m", "gauge_trough_m", "gauge_height_m",
     "gauge_first_harmonic_m", "fenton_crest_m", "fenton_trough_m", "fenton_height_m",
-    "fenton_length_m", "linear_length_m",
+    "fenton_length_m", "linear_length_m", "flume_level_mean_m", "flume_level_min_m",
+    "flume_level_max_m",
 )
 
 
@@ -83,10 +91,30 @@ def _window_mask(t, start, end):
     return (t >= start - 1e-9) & (t < end - 1e-9)
 
 
-def report(name, t, eta, scene, window):
+def flume_level_statistics(t, level, window):
+    """(mean, lowest, highest) of the flume's level ``level`` (m, sampled at ``t``, s)
+    over the whole periods of ``window``: the mean of the samples, and the extremes of
+    the means per period. NaN where the window holds no period or the record no level."""
+    nan = (math.nan, math.nan, math.nan)
+    if level is None or window.n_waves < 1:
+        return nan
+    level = np.asarray(level, float)
+    means = []
+    for k in range(window.n_waves):
+        s = window.start + k * window.period
+        m = _window_mask(t, s, s + window.period)
+        if not np.any(m) or not np.all(np.isfinite(level[m])):
+            return nan
+        means.append(float(level[m].mean()))
+    whole = _window_mask(t, window.start, window.start + window.n_waves * window.period)
+    return float(level[whole].mean()), min(means), max(means)
+
+
+def report(name, t, eta, scene, window, flume_level=None):
     """The row (a dict, keys `COLUMNS`) of one run: ``t`` (s) and ``eta`` (gauge × time,
     m) its gauge records, ``scene`` its `isph.scene.Scene` (the wave, the gauges, g),
-    ``window`` the analysis `overtopping.Window`."""
+    ``window`` the analysis `overtopping.Window`, ``flume_level`` (m, at ``t``; None for a
+    record without it) the flume's level from its water."""
     t = np.asarray(t, float)
     eta = np.asarray(eta, float)
     pad, g = scene.paddle, abs(scene.gravity)
@@ -98,6 +126,8 @@ def report(name, t, eta, scene, window):
                fenton_crest_m=ref.crest, fenton_trough_m=ref.trough, fenton_height_m=H,
                fenton_length_m=ref.length, linear_length_m=2 * math.pi / wavenumber(T, d, g),
                level_gauge="")
+    mean, low, high = flume_level_statistics(t, flume_level, window)
+    row.update(flume_level_mean_m=mean, flume_level_min_m=low, flume_level_max_m=high)
     toe = _gauges(scene, "toe")
     whole = _window_mask(t, window.start, window.end)
     if len(toe) >= 3 and window.n_waves >= 1:

@@ -164,3 +164,26 @@ def test_report_without_toe_gauges_leaves_the_incident_wave_empty():
                              Window(5.5, 12.5, 5, T, "fixed"))
     assert math.isnan(row["incident_height_m"]) and row["level_gauge"] == "g-4.0"
     assert row["mean_level_drift_m"] == 0.0
+
+
+def test_report_gives_the_flume_level_over_the_window_by_period():
+    """The flume's level from its water, +1, −2 and +0.5 mm over the window's three
+    periods, with an oscillation at the wave period on top that each period averages
+    out: the report's mean is the periods' mean, its extremes those of the periods'
+    means, whatever the level does outside the window; a record without the level gives
+    NaN."""
+    scene = toe_scene()
+    scene["gauges"] = scene["gauges"][:1]
+    t = np.arange(0.0, 13.0, 0.01)
+    window = Window(start=5.6, end=5.6 + 3 * T, n_waves=3, period=T, rule="fixed")
+    step = np.select([t < 5.6, t < 5.6 + T, t < 5.6 + 2 * T, t < 5.6 + 3 * T],
+                     [-0.02, 0.001, -0.002, 0.0005], 0.03)
+    level = step + 0.003 * np.sin(2 * math.pi * (t - 5.6) / T)
+    eta = np.zeros((1, t.size))
+    row = wave_report.report("sloping", t, eta, Scene(scene), window, flume_level=level)
+    assert row["flume_level_mean_m"] == pytest.approx((0.001 - 0.002 + 0.0005) / 3, abs=1e-9)
+    assert row["flume_level_min_m"] == pytest.approx(-0.002, abs=1e-9)
+    assert row["flume_level_max_m"] == pytest.approx(0.001, abs=1e-9)
+    row = wave_report.report("sloping", t, eta, Scene(scene), window)
+    assert all(math.isnan(row[k]) for k in ("flume_level_mean_m", "flume_level_min_m",
+                                            "flume_level_max_m"))

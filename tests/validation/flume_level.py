@@ -150,6 +150,10 @@ def main(design="sloping", duration=13.0, flume="short", dx=0.02, spring=None,
                 change = flume_level[LAST].mean() - flume_level[FIRST].mean()
                 print(f"  the flume's mean level, the last three periods against periods "
                       f"2-5: {1000 * change:+.2f} mm")
+            recorded = per_period(rec.flume_level)
+            print(f"  the run's own record of it (gauges.nc flume_level, over the "
+                  f"still-water surface's {sim.still_water_length:.2f} m), per period "
+                  + " ".join(f"{1000 * m:+.2f}" for m in recorded) + " mm")
             first = np.flatnonzero(rec.volume > 0)
             if first.size and rec.t[-1] > rec.t[first[0]]:
                 rate = rec.volume[-1] / (rec.t[-1] - rec.t[first[0]])

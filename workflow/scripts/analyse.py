@@ -67,8 +67,9 @@ def main():
     incident = []
     for name in names:
         with open_dataset(gauge_files[name, 0]) as ds:
+            level = ds["flume_level"].values if "flume_level" in ds else None
             incident.append(wave_report.report(name, ds["time"].values, ds["eta"].values,
-                                               scenes[name], window))
+                                               scenes[name], window, flume_level=level))
     pd.DataFrame(incident, columns=list(wave_report.COLUMNS)).to_csv(
         snakemake.output.waves, index=False, float_format="%.10g")
     preset = Path(snakemake.output.csv).parents[1].name
