@@ -251,9 +251,9 @@ class RunWriter:
                returned_volume=0.0, flume_level=math.nan):
         """Append one sample of the gauges (m), probes (Pa), overtopping, the volume
         returned to the flume and the flume's level from its water (m) at time t. The
-        samples are kept in memory and written
-        `GAUGE_BLOCK` at a time (and before every checkpoint and at the end): writing
-        each sample to its six variables took about 2 ms, a tenth of a step's cost."""
+        samples are kept in memory and written `GAUGE_BLOCK` at a time (and before every
+        checkpoint and at the end): writing each sample to its variables (six, then) took
+        about 2 ms, a tenth of a step's cost."""
         self._gauge_buffer.append((t, np.asarray(eta, dtype=float),
                                    np.asarray(probe_p, dtype=float), overtopping_volume,
                                    overtopping_rate, returned_volume, flume_level))
