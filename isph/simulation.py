@@ -146,7 +146,7 @@ class Simulation:
     @property
     def flume_level(self):
         """The flume's mean water level from its water (m, about the still-water level;
-        `diagnostics.flume_level`): the paddle's drift over the depth at its face, less
+        `diagnostics.flume_level`): the paddle's drift times the depth at its face, less
         the water overtopped and not yet pumped back, over the still-water surface's
         length."""
         overtopped = self.overtopping.volume if self.overtopping is not None else 0.0

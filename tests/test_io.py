@@ -47,7 +47,7 @@ def test_round_trip_of_every_variable_and_attribute(tmp_path, tank_scene):
     assert list(gauges.gauge_name.values) == ["mid", "side"]
     np.testing.assert_array_equal(gauges.gauge_x.values, [0.25, 0.05])
     assert gauges.sizes["time"] == 11 and gauges.overtopping_volume.units == "m2"
-    # a closed tank keeps its water: its level from its books is still water throughout
+    # the flume's level from its water is written at every sample (a closed tank: 0)
     assert gauges.flume_level.units == "m"
     np.testing.assert_array_equal(gauges.flume_level.values, 0.0)
 

@@ -137,3 +137,35 @@ def test_the_return_keeps_the_books_in_the_flow(runs):
         put_back = meta["particles_returned"] * dx * dx
         lead = max(0.0, -meta["return_pipe_volume_m2"])
         assert abs(meta["returned_volume_m2"] - put_back) <= column + lead, (name, meta)
+
+
+@pytest.mark.slow
+def test_the_flume_level_from_its_books_is_the_water_in_the_flume(runs):
+    """The flume's level that every run records (`Simulation.flume_level`: the paddle's
+    drift times the depth at its face, less the water overtopped and not yet pumped back,
+    over the still-water surface) against the water actually there at the end of each
+    run: the fluid particles seaward of the overtopping line, gained or lost since the
+    start, and the water the paddle's face displaces beyond its target motion, over the
+    same length. The two books count a column put back differently (the particles up to
+    the level beside it, the pump's offset at the still depth), so they agree to within a
+    column's water, dx (d + H) / L; a wrong sign of the drift or of the returned water
+    would part them by several times that. (Measured 2026-12-25: −0.13, −0.24 and
+    +0.47 mm apart, the levels +0.65, −5.73 and −0.47 mm at 8 s: at an instant, with the
+    absorbing paddle's motion against the reflected wave in them.)"""
+    from isph.particles import FLUID, from_scene
+
+    for name, (_, sim, _) in runs.items():
+        scene = sim.scene
+        line = scene.overtopping.x
+        start = from_scene(scene)
+        volume = start.mass / scene.rho0
+        n0 = np.count_nonzero((start.kind == FLUID) & (start.x < line))
+        P = sim.particles
+        n = np.count_nonzero((P.kind == FLUID) & (P.x < line))
+        paddle, depth = sim.paddle, scene.paddle.depth
+        displaced = (paddle.x - paddle.target_position(sim.t)) * depth
+        water = ((n - n0) * volume + displaced) / sim.still_water_length
+        column = scene.dx * (depth + scene.paddle.height) / sim.still_water_length
+        print(f"{name}: recorded {1000 * sim.flume_level:+.2f} mm, the water in the flume "
+              f"{1000 * water:+.2f} mm")
+        assert abs(sim.flume_level - water) <= column, (name, sim.flume_level, water)
