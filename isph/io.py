@@ -19,7 +19,6 @@ copy of both partial files (synced first) and ``state.npz`` (the solver state, f
 rename, so a run killed while checkpointing still has the previous checkpoint.
 """
 
-import math
 import os
 import platform
 import shlex
@@ -248,7 +247,7 @@ class RunWriter:
         ds.variables["status"][k, :] = status
 
     def gauges(self, t, eta, probe_p, overtopping_volume=0.0, overtopping_rate=0.0,
-               returned_volume=0.0, flume_level=math.nan):
+               returned_volume=0.0, flume_level=np.nan):
         """Append one sample of the gauges (m), probes (Pa), overtopping, the volume
         returned to the flume and the flume's level from its water (m) at time t. The
         samples are kept in memory and written `GAUGE_BLOCK` at a time (and before every

@@ -99,14 +99,14 @@ def flume_level_statistics(t, level, window):
     if level is None or window.n_waves < 1:
         return nan
     level = np.asarray(level, float)
+    edges = window.wave_edges()
     means = []
-    for k in range(window.n_waves):
-        s = window.start + k * window.period
-        m = _window_mask(t, s, s + window.period)
+    for a, b in zip(edges[:-1], edges[1:]):
+        m = _window_mask(t, a, b)
         if not np.any(m) or not np.all(np.isfinite(level[m])):
             return nan
         means.append(float(level[m].mean()))
-    whole = _window_mask(t, window.start, window.start + window.n_waves * window.period)
+    whole = _window_mask(t, edges[0], edges[-1])
     return float(level[whole].mean()), min(means), max(means)
 
 

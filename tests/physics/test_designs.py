@@ -20,6 +20,7 @@ import pytest
 import yaml
 
 from isph import scene as scene_mod
+from isph.particles import FLUID
 from isph.simulation import Simulation
 
 from .recording import GaugeRecord
@@ -64,10 +65,13 @@ def shortened(name):
 
 def overtopping_run(name):
     sim = Simulation(shortened(name), progress=False)
-    n_fluid = sim.particles.n_fluid
+    P = sim.particles
+    n_fluid = P.n_fluid
+    # the fluid seaward of the overtopping line at the start, for the flume's water
+    n_seaward = int(np.count_nonzero((P.kind == FLUID) & (P.x < sim.scene.overtopping.x)))
     rec = GaugeRecord()
     sim.run(rec)
-    return np.column_stack([rec.t, rec.volume]), sim, n_fluid
+    return np.column_stack([rec.t, rec.volume]), sim, n_fluid, n_seaward
 
 
 @pytest.fixture(scope="module")
@@ -77,7 +81,7 @@ def runs():
 
 @pytest.mark.slow
 def test_each_design_runs_8_s_stable(runs):
-    for name, (rows, sim, n_fluid) in runs.items():
+    for name, (rows, sim, n_fluid, _) in runs.items():
         assert sim.t == pytest.approx(8.0), name
         meta = sim.metadata()
         # nothing lost but a few splashes over the domain's edge
@@ -90,7 +94,7 @@ def test_each_design_runs_8_s_stable(runs):
 
 @pytest.mark.slow
 def test_the_porous_armour_overtops_less_than_the_sloping_wall(runs):
-    volume = {name: rows[-1, 1] for name, (rows, _, _) in runs.items()}
+    volume = {name: rows[-1, 1] for name, (rows, _, _, _) in runs.items()}
     assert volume["porous"] < volume["sloping"], volume
 
 
@@ -102,7 +106,7 @@ def test_the_wall_guard_concerns_few_particles(runs):
     the wall collisions the designs declare: porous 26, vertical 30, sloping 30 particles,
     in 254, 318 and 222 corrections; 2026-12-18, before them: 32, 46 and 89 particles in
     1,145, 1,760 and 2,757 corrections.)"""
-    for name, (_, sim, _) in runs.items():
+    for name, (_, sim, _, _) in runs.items():
         meta = sim.metadata()
         print(f"{name}: the guard concerned {meta['wall_guard_particles']} particles in "
               f"{meta['wall_guard_corrections']} corrections")
@@ -123,7 +127,7 @@ def test_the_return_keeps_the_books_in_the_flow(runs):
     paddle has moved a spacing forward, and by what the pump is ahead of the landings
     (the pipe below zero), for which the column waits. (Measured 2026-12-25, sloping: 104
     particles landed, 94 put back, 0.0397 m³/m pumped against their 0.0376.)"""
-    for name, (_, sim, n_fluid) in runs.items():
+    for name, (_, sim, n_fluid, _) in runs.items():
         meta = sim.metadata()
         assert meta["overtopping_return"] == "recirculate", name
         in_pipe = meta["particles_landed"] - meta["particles_returned"]
@@ -152,16 +156,11 @@ def test_the_flume_level_from_its_books_is_the_water_in_the_flume(runs):
     would part them by several times that. (Measured 2026-12-25: −0.13, −0.24 and
     +0.47 mm apart, the levels +0.65, −5.73 and −0.47 mm at 8 s: at an instant, with the
     absorbing paddle's motion against the reflected wave in them.)"""
-    from isph.particles import FLUID, from_scene
-
-    for name, (_, sim, _) in runs.items():
+    for name, (_, sim, _, n0) in runs.items():
         scene = sim.scene
-        line = scene.overtopping.x
-        start = from_scene(scene)
-        volume = start.mass / scene.rho0
-        n0 = np.count_nonzero((start.kind == FLUID) & (start.x < line))
         P = sim.particles
-        n = np.count_nonzero((P.kind == FLUID) & (P.x < line))
+        volume = P.mass / scene.rho0
+        n = np.count_nonzero((P.kind == FLUID) & (P.x < scene.overtopping.x))
         paddle, depth = sim.paddle, scene.paddle.depth
         displaced = (paddle.x - paddle.target_position(sim.t)) * depth
         water = ((n - n0) * volume + displaced) / sim.still_water_length

@@ -28,6 +28,7 @@ import sys
 import numpy as np
 
 from isph import scene as scene_mod
+from isph.analysis import waves
 from isph.simulation import Simulation
 from tests.physics.test_designs import DESIGN_DIR
 
@@ -38,7 +39,8 @@ def mass_transport(height, period, depth, g=9.81, columns=200, levels=200):
     to the surface."""
     from raschii import FentonWave
 
-    wave = FentonWave(height=height, depth=depth, period=period, N=20, g=g)
+    wave = FentonWave(height=height, depth=depth, period=period, N=waves.FOURIER_TERMS,
+                      g=g)
     xs = np.linspace(0.0, 2.0 * math.pi / wave.k, columns, endpoint=False)
     flux = []
     for x in xs:

@@ -49,15 +49,14 @@ class LevelRecord(GaugeRecord):
     face's position less its target motion and the return's offset, the forward creep
     by which the absorber answers a mean level below its target's."""
 
-    def __init__(self, paddle):
+    def __init__(self, sim):
         super().__init__()
-        self.paddle = paddle
+        self.sim = sim
         self.drift = []
 
     def gauges(self, t, *args, **kwargs):
         super().gauges(t, *args, **kwargs)
-        p = self.paddle
-        self.drift.append(p.x - p.target_position(t) - p.offset)
+        self.drift.append(self.sim.paddle_drift)
 
 
 # the issue's measure: the last three periods' level against that of periods 2–5
@@ -94,7 +93,7 @@ def run(design, mode, duration, full=False, dx=0.02, spring=None, long_wave=0.0)
             return target_eta(t) - paddle._r(t)[0] ** 2 * long_wave
 
         paddle.target_eta = lowered
-    rec = LevelRecord(paddle)
+    rec = LevelRecord(sim)
     sim.run(rec)
     return scene, sim, rec
 
