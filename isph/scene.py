@@ -102,6 +102,13 @@ def _check_consistency(d):
         raise SceneError("domain.xmax: must be greater than domain.xmin")
     if dom["zmax"] <= dom["zmin"]:
         raise SceneError("domain.zmax: must be greater than domain.zmin")
+    # the spacing first: the lattice's counts below need a finite number of nodes
+    if d["dx"] * 4 > min(dom["xmax"] - dom["xmin"], dom["zmax"] - dom["zmin"]):
+        raise SceneError(f"dx: {d['dx']} is too large for the domain")
+    nodes = (dom["xmax"] - dom["xmin"]) / d["dx"] * (dom["zmax"] - dom["zmin"]) / d["dx"]
+    if nodes > MAX_LATTICE_NODES:
+        raise SceneError(f"dx: {d['dx']} puts {nodes:.2g} lattice nodes in the domain, more "
+                         f"than the {MAX_LATTICE_NODES:.0e} this solver is meant for")
     for i, reg in enumerate(d["fluid_regions"]):
         x0, z0, x1, z1 = reg["box"]
         if x1 <= x0 or z1 <= z0:
@@ -117,12 +124,6 @@ def _check_consistency(d):
                 raise SceneError(f"{name}[{i}].x: {g['x']} lies outside the domain")
             if "z" in g and not dom["zmin"] <= g["z"] <= dom["zmax"]:
                 raise SceneError(f"{name}[{i}].z: {g['z']} lies outside the domain")
-    if d["dx"] * 4 > min(dom["xmax"] - dom["xmin"], dom["zmax"] - dom["zmin"]):
-        raise SceneError(f"dx: {d['dx']} is too large for the domain")
-    nodes = (dom["xmax"] - dom["xmin"]) / d["dx"] * (dom["zmax"] - dom["zmin"]) / d["dx"]
-    if nodes > MAX_LATTICE_NODES:
-        raise SceneError(f"dx: {d['dx']} puts {nodes:.2g} lattice nodes in the domain, more "
-                         f"than the {MAX_LATTICE_NODES:.0e} this solver is meant for")
     for name in ("solids", "porous"):
         for i, item in enumerate(d[name]):
             _check_polygon(f"{name}[{i}].polygon", item["polygon"], d["dx"])

@@ -20,6 +20,9 @@ def test_defaults_are_filled(tank_scene):
     (lambda d: d["domain"].update(xmni=0), "domain.xmni: unknown key (did you mean 'xmin'?)"),
     (lambda d: d.update(dx=-0.01), "dx: -0.01 is less than or equal to the minimum of 0"),
     (lambda d: d.update(dx="fine"), "dx: 'fine' is not of type 'number'"),
+    # a subnormal spacing (the fuzz test's find): refused before the lattice is counted
+    (lambda d: d.update(dx=2.225073858507203e-309), "dx: 2.225073858507203e-309 puts inf "
+     "lattice nodes in the domain, more than the 5e+06 this solver is meant for"),
     (lambda d: d.update(fluid={"rho0": 0}), "fluid.rho0: 0 is less than or equal to the minimum of 0"),
     (lambda d: d["fluid_regions"][0].update(box=[0, 0, 1]), "fluid_regions[0].box: [0, 0, 1] is too short"),
     (lambda d: d["domain"].update(xmax=-1.0), "domain.xmax: must be greater than domain.xmin"),
