@@ -50,6 +50,16 @@ real factor, where its phase is small). For the paper's wave at dx = 0.01 m that
 is about 2 (``second_order_gain``, a scene key; docs/validation.md, the beat): twice
 Madsen's A₂ removes nearly all of the free wave there.
 
+The mean level (``order`` 2 and stream function). A paddle with no mean velocity sends
+the wave's mass transport M out as a long wave, ζ_M = −M/√(g d) (`mass_transport_level`,
+Fenton's M; −4.91 mm for the paper's wave), which an absorber whose target has no mean
+answers by creeping forward: +28 mm of the paddle by the third period, 1.6 mm of the
+designs' flume level, before anything overtops. The absorber's target holds it, ramped in
+squared, times ``mass_transport_gain`` (a scene key, 1 without it). At the face of the
+designs' paddle the long wave is 65 % of ζ_M (−3.2 mm at dx = 0.02 and 0.01 m, `python -m
+tests.validation.face_level sloping 4`; 0.3–1.1 m out −4.2 ± 0.6 mm), so the
+design files give 0.65.
+
 Stream function (``order`` "stream_function", opt-in; Zhang & Schäffer 2007). Beyond
 Stokes' second order the bound harmonics are those of the fully nonlinear wave: the
 paddle moves as the water column under Fenton's wave in Goring's flux method, its first
@@ -128,6 +138,27 @@ def bound_second_harmonic(height, period, depth, g=9.81):
         return height * height * k / 8.0  # deep water: (H²k/16)·2 in the limit
     return (height * height * k / 16.0 * math.cosh(kd) * (2.0 + math.cosh(2 * kd))
             / math.sinh(kd) ** 3)
+
+
+@lru_cache(maxsize=16)
+def mass_transport_level(height, period, depth, g=9.81):
+    """ζ_M = −M/√(g d) (m): the long wave by which a paddle with no mean velocity sends out
+    the mass transport M (m²/s) of the wave of height H (m) and period T (s) in depth d (m)
+    it generates, the mean level at its face under that wave (SPEC §2's long-wave speed).
+    M = c d − Q of Fenton's stream-function wave at zero Eulerian mean current (raschii;
+    Q its volume flux in the frame of the wave, c = ω/k its speed), E/(ρc) = g k H²/(8ω) of
+    linear theory where Fenton's wave has no solution. −4.91 mm for the paper's wave (M =
+    0.00814 m²/s; −5.46 mm in linear theory)."""
+    from raschii import FentonWave, RaschiiError
+
+    try:
+        wave = FentonWave(height=float(height), depth=float(depth), period=float(period),
+                          N=20, g=float(g))
+        transport = wave.c * depth - float(wave.data["Q"])
+    except RaschiiError:
+        omega = 2.0 * math.pi / period
+        transport = g * wavenumber(period, depth, g) * height ** 2 / (8.0 * omega)
+    return -transport / math.sqrt(g * depth)
 
 
 @njit(cache=True)
@@ -227,11 +258,14 @@ class Paddle:
     wave in ``depth`` d; ``stroke`` S (full stroke) from Biesel unless given; ``order`` 1
     (Biesel) or 2 (Madsen's second-order motion on top); ``second_order_gain``: a factor
     on Madsen's A₂ (order 2 only; 1 is the theory's, a larger one a measured calibration,
-    see the module's docstring).
+    see the module's docstring); ``mass_transport_gain``: a factor on the mass
+    transport's long wave in the absorber's target (`mass_transport_level`; order above
+    1; 1 the theory's, the designs' 0.65 measured at the face).
     """
 
     def __init__(self, x0, height, period, depth, stroke=None, ramp_periods=2.0,
-                 absorbing=False, g=9.81, drift_periods=4.0, order=1, second_order_gain=1.0):
+                 absorbing=False, g=9.81, drift_periods=4.0, order=1, second_order_gain=1.0,
+                 mass_transport_gain=1.0):
         self.x0 = float(x0)
         self.height = float(height)
         self.period = float(period)
@@ -260,6 +294,10 @@ class Paddle:
             self.bound2 = bound_second_harmonic(first, self.period, self.depth, self.g)
         else:
             self.stroke2 = self.bound2 = 0.0
+        # the mean level at the face under the generated wave, second order in H: the long
+        # wave of its mass transport (absent from linear theory)
+        self.mean_level = (mass_transport_gain * mass_transport_level(
+            first, self.period, self.depth, self.g) if self.order != 1 else 0.0)
         # state: its own position and velocity, and the forward offset of the return flow
         self.x = self.x0
         self.u = 0.0
@@ -332,11 +370,11 @@ class Paddle:
         """η₀(t) at the paddle face that the target motion generates, m (with the bound
         second harmonic for a second-order paddle, with all of the stream-function wave's
         harmonics for that paddle)."""
-        if self.eta_harmonics is not None:  # the mean, second order, ramped in squared
-            r = self._r(t)[0]
-            return r * r * self.eta_mean + self._harmonics(t, self.eta_harmonics)[0]
         r, _ = self._r(t)
-        eta = r * 0.5 * self.height * math.cos(self.omega * t)
+        mean = r * r * self.mean_level  # second order, ramped in squared
+        if self.eta_harmonics is not None:
+            return r * r * self.eta_mean + mean + self._harmonics(t, self.eta_harmonics)[0]
+        eta = r * 0.5 * self.height * math.cos(self.omega * t) + mean
         if self.bound2:
             eta += r * r * self.bound2 * math.cos(2.0 * self.omega * t)
         return eta

@@ -35,6 +35,19 @@ half the wave frequency, 0.43 and less above it), where the moving average passe
 most once. A steady overtopping discharge q needs a mean flow q/h along the flume
 towards the structure whichever way the water is given back; this is that flow.
 
+On top of that schedule the pump runs ahead by the flume's long-wave crossing time
+τ_c = L/√(g d) (`CrossingLead`; L the still-water surface's length, 3.0–3.1 s in the
+designs' flume): a steady return q that starts at t₀ comes back as q(1 + b(−r)^k) in the
+k-th crossing after t₀, b = 1/(2 − r), r = `LEAD_RATIO` = 0.75. The reason is the
+absorbing paddle: for long waves it is the open end of a flume that goes on behind it,
+and of the pump's inflow at its face it passes on about half and lets the rest out
+behind, until the structure's draw-down has crossed the flume and it takes that in. A
+pump that follows the landings therefore leaves the flume about q/(2√(g d)) low for one
+crossing (3 mm for the sloping design); with the lead the water stays within
+(1 − r)/(2 − r) of that, ±0.6 mm, and settles by r a crossing (docs/validation.md, "The
+pump run ahead by the flume's crossing"). The lead of a batch sums to nothing, so every
+batch still comes back in full.
+
 Each time the forward offset reaches a spacing dx, a column of fluid particles is put in
 the spacing in front of the paddle, where the paddle's front layer stood, up to the level
 of the water beside it, and the paddle steps back by dx: the column takes the place the
@@ -52,6 +65,7 @@ metre of crest); the returned volume is what the paddle's motion has displaced, 
 integrated exactly over each step.
 """
 
+import bisect
 import math
 
 import numpy as np
@@ -63,14 +77,101 @@ import numpy as np
 RESPONSE = ((2.0, 1.0), (-1.0, 2.0))
 
 
+# The lead's ratio r: each crossing of the flume gives back r of the last one's lead.
+LEAD_RATIO = 0.75
+
+
+class CrossingLead:
+    """The pump run ahead of its schedule by the flume's long-wave crossing time
+    τ_c = L/√(g d) (s): on top of the schedule's cumulative volume P(t) (m²) it pumps
+
+        E(t) = b [P(t) − P(t − τ_c)] − r E(t − τ_c),   b = 1/(2 − r),
+
+    so that a steady return q that starts at t₀ comes back as q(1 + b(−r)^k) in the
+    k-th crossing after t₀: ahead by b q in the first, then giving back r of each
+    crossing's lead in the next. E of one batch sums to nothing (b(1 − 1)/(1 + r)), so
+    every batch still comes back in full, its lead gone by r^k. Why: the absorbing
+    paddle passes on about half of the pump's flow at its face and lets the rest out
+    behind until the structure's draw-down has crossed the flume, so a pump that
+    follows the landings leaves the flume about q/(2√(g d)) low for a crossing; the lead
+    keeps it within (1 − r)/(2 − r) of that (docs/validation.md, "The level's two long
+    waves"). ``crossing_time`` ≤ 0: no lead.
+
+    The history of (t, P, E) over the last crossing is kept at each step's end, P and E
+    at t − τ_c linearly interpolated between the steps that hold it, and before the
+    first entry the first entry's values (nothing pumped before the pump's start)."""
+
+    def __init__(self, crossing_time, ratio=LEAD_RATIO):
+        self.crossing_time = float(crossing_time)
+        self.ratio = float(ratio)
+        self.gain = 1.0 / (2.0 - self.ratio)
+        self.t, self.base, self.extra = [0.0], [0.0], [0.0]
+
+    @property
+    def volume(self):
+        """E now: what the pump has put back ahead of its schedule (m²)."""
+        return self.extra[-1]
+
+    def _at(self, t):
+        """(P, E) at time t (s), from the history."""
+        ts = self.t
+        if t <= ts[0]:
+            return self.base[0], self.extra[0]
+        i = bisect.bisect_right(ts, t) - 1
+        if i >= len(ts) - 1:
+            return self.base[-1], self.extra[-1]
+        w = (t - ts[i]) / (ts[i + 1] - ts[i])
+        return (self.base[i] + w * (self.base[i + 1] - self.base[i]),
+                self.extra[i] + w * (self.extra[i + 1] - self.extra[i]))
+
+    def step(self, t1, base_volume, p1):
+        """The step ending at t1 (s) pumps ``base_volume`` (m²) by the schedule, P(t1) =
+        ``p1`` (m²) in all: the volume (m²) to pump over it with the lead."""
+        if not self.crossing_time > 0.0:
+            return base_volume
+        p_then, e_then = self._at(t1 - self.crossing_time)
+        e1 = self.gain * (p1 - p_then) - self.ratio * e_then
+        volume = base_volume + (e1 - self.extra[-1])
+        self.t.append(t1)
+        self.base.append(p1)
+        self.extra.append(e1)
+        # keep the last entry at or before t1 − τ_c and everything after it
+        old = bisect.bisect_right(self.t, t1 - self.crossing_time) - 1
+        if old > 256:
+            del self.t[:old], self.base[:old], self.extra[:old]
+        return volume
+
+    def wait(self, dt):
+        """The pump waits dt (s): its history waits with it."""
+        self.t = [t + dt for t in self.t]
+
+    def state(self):
+        return {"return_lead_t": np.array(self.t, dtype=np.float64),
+                "return_lead_base": np.array(self.base, dtype=np.float64),
+                "return_lead_extra": np.array(self.extra, dtype=np.float64)}
+
+    def restore(self, st, t, scheduled):
+        """From a checkpoint; one of a pump without the lead: none, from its clock t (s)
+        and what its schedule has returned (m²)."""
+        if "return_lead_t" in st:
+            self.t = [float(v) for v in st["return_lead_t"]]
+            self.base = [float(v) for v in st["return_lead_base"]]
+            self.extra = [float(v) for v in st["return_lead_extra"]]
+        else:
+            self.t, self.base, self.extra = [float(t)], [float(scheduled)], [0.0]
+
+
 class ReturnFlow:
     """The return pipe: what has landed, what has been pumped back (m²), and the landed
     particles' ids waiting to re-enter at the paddle. ``particle_volume``: m² per
-    particle; ``time_scale`` τ (s)."""
+    particle; ``time_scale`` τ (s); ``crossing_time`` τ_c (s) of the flume's
+    `CrossingLead` (0: none)."""
 
-    def __init__(self, particle_volume, time_scale):
+    def __init__(self, particle_volume, time_scale, crossing_time=0.0):
         self.particle_volume = float(particle_volume)
         self.time_scale = float(time_scale)
+        self.lead = CrossingLead(crossing_time)
+        self.scheduled_volume = 0.0  # m², what the schedule alone has pumped back
         self.returned_volume = 0.0
         self.queue = []       # ids of landed particles not yet put back, first landed first
         self.n_landed = 0
@@ -118,13 +219,16 @@ class ReturnFlow:
         over the step: the sum over the batches still within the window, kept as batches
         land and leave it, less the part of the step after each batch leaves it (O(1) a
         step); the step's volume is the windows' weighted sum."""
-        if not self.batch_t:
-            self.t += dt
-            return 0.0
         if not depth > 0.0:
             self.batch_t = [t + dt for t in self.batch_t]
+            self.lead.wait(dt)
             self.t += dt
             return 0.0
+        if not self.batch_t:
+            self.t += dt
+            volume = self.lead.step(self.t, 0.0, self.scheduled_volume)
+            self.returned_volume += volume
+            return volume / (dt * depth)
         t1, n = self.t + dt, len(self.batch_t)
         volume = 0.0
         for k, (weight, width) in enumerate(RESPONSE):
@@ -145,7 +249,9 @@ class ReturnFlow:
             del self.batch_volume[:gone]
             self.start = [s - gone for s in self.start]
         if not self.batch_t:  # the last batch out leaves nothing behind, not a round-off
-            volume = self.pipe_volume
+            volume = self.landed_volume - self.scheduled_volume
+        self.scheduled_volume += volume
+        volume = self.lead.step(t1, volume, self.scheduled_volume)
         self.returned_volume += volume
         return volume / (dt * depth)
 
@@ -166,7 +272,9 @@ class ReturnFlow:
                 "return_batch_t": np.array(self.batch_t, dtype=np.float64),
                 "return_batch_volume": np.array(self.batch_volume, dtype=np.float64),
                 "return_start": np.array(self.start, dtype=np.int64),
-                "return_waiting": np.array(self.waiting, dtype=np.float64)}
+                "return_waiting": np.array(self.waiting, dtype=np.float64),
+                "return_scheduled": self.scheduled_volume,
+                **self.lead.state()}
 
     def restore(self, st):
         self.n_landed = int(st["return_landed"])
@@ -186,3 +294,5 @@ class ReturnFlow:
             self.batch_t, self.batch_volume = ([self.t], [held]) if held > 0.0 else ([], [])
             self.start = [0] * len(RESPONSE)
             self.waiting = [math.fsum(self.batch_volume)] * len(RESPONSE)
+        self.scheduled_volume = float(st.get("return_scheduled", self.returned_volume))
+        self.lead.restore(st, self.t, self.scheduled_volume)

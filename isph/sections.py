@@ -100,8 +100,9 @@ class PaddleSection:
     """The piston wavemaker (`isph.paddle`): its rest position ``x`` (m), the target wave
     height (m), period (s) and depth at the paddle (m), an explicit ``stroke`` (m) or
     None, the ramp-up in periods, whether it absorbs, its order (1, 2 or
-    ``"stream_function"``, as the scene gives it) and, for order 2, the factor on
-    Madsen's second-order motion (None: 1)."""
+    ``"stream_function"``, as the scene gives it), for order 2 the factor on Madsen's
+    second-order motion, and for an order above 1 the factor on the mass transport's long
+    wave in the absorber's target (None: 1 each)."""
 
     x: float
     height: float
@@ -112,6 +113,7 @@ class PaddleSection:
     absorbing: bool
     order: object
     second_order_gain: Optional[float] = None
+    mass_transport_gain: Optional[float] = None
 
 
 @dataclass(frozen=True)

@@ -22,6 +22,7 @@ line or no return has no such part, and it costs nothing.
   (`isph.recirculation`, ``overtopping.return: recirculate``).
 """
 
+import math
 import time
 
 import numpy as np
@@ -100,7 +101,9 @@ class Wavemaker(StepPart):
         self.paddle = Paddle(pad.x, pad.height, pad.period, pad.depth, stroke=pad.stroke,
                              ramp_periods=pad.ramp_periods, absorbing=pad.absorbing,
                              g=scene.gravity, order=pad.order,
-                             second_order_gain=pad.second_order_gain or 1.0)
+                             second_order_gain=pad.second_order_gain or 1.0,
+                             mass_transport_gain=(1.0 if pad.mass_transport_gain is None
+                                                  else pad.mass_transport_gain))
         self.inflow = None  # a `WaterReturn`, when the scene returns landed water
 
     def face_eta(self, particles):
@@ -197,7 +200,13 @@ class WaterReturn(StepPart):
     a column of landed particles takes the spacing in front of it."""
 
     def __init__(self, scene, particles, wavemaker, line):
-        self.flow = ReturnFlow(particles.mass / scene.rho0, wavemaker.paddle.period)
+        paddle = wavemaker.paddle
+        fluid = particles.kind == FLUID
+        length = diagnostics.still_water_length(particles.z[fluid], scene.still_water_level,
+                                                scene.dx)
+        # the flume's long-wave crossing, L/√(g d), for the pump's lead
+        crossing = length / math.sqrt(paddle.g * paddle.depth) if paddle.depth > 0 else 0.0
+        self.flow = ReturnFlow(particles.mass / scene.rho0, paddle.period, crossing)
         self.dx = scene.dx
         self.rho0 = scene.rho0
         self.wavemaker = wavemaker

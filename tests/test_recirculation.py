@@ -11,7 +11,7 @@ import pytest
 from isph import diagnostics
 from isph import scene as scene_mod
 from isph.paddle import Paddle
-from isph.recirculation import ReturnFlow
+from isph.recirculation import CrossingLead, ReturnFlow
 
 VOLUME = 4e-4  # m² per particle (dx = 0.02 m)
 
@@ -70,6 +70,59 @@ def test_the_same_landing_every_period_comes_back_as_a_steady_flow_without_delay
     assert abs(held.mean()) <= batch * 1e-3  # the sampling's half step of the sawtooth, 1/1400
     assert held.max() <= batch / 2 + 1e-13 and held.min() >= -batch / 2 - 1e-13
     assert held.max() > 0.49 * batch and held.min() < -0.49 * batch
+
+
+def test_the_lead_pumps_a_steady_return_ahead_by_a_crossing_and_gives_it_back():
+    """A return that starts at t₀ at a steady q comes back as q(1 + b(−r)^k) in the k-th
+    crossing τ_c after t₀ (b = 1/(2 − r)): ahead by b q, then each crossing giving back r
+    of the last one's lead. Once the return stops its lead dies away by r a crossing,
+    so the water comes back in full."""
+    tau, r, q, dt = 1.0, 0.75, 0.01, 0.01
+    lead = CrossingLead(tau, r)
+    b = 1.0 / (2.0 - r)
+    t0, t_stop, steps = 0.5, 4.5, 1050
+    flows, scheduled = [], 0.0
+    for n in range(steps):
+        t1 = (n + 1) * dt
+        base = q * dt if t0 <= n * dt < t_stop - 1e-9 else 0.0
+        scheduled += base
+        flows.append(lead.step(t1, base, scheduled) / dt)
+    mids = t0 + tau * (np.arange(4) + 0.5)  # the middle of crossings 0-3
+    for k, mid in enumerate(mids):
+        assert flows[int(round(mid / dt))] == pytest.approx(q * (1 + b * (-r) ** k), rel=1e-9)
+    # while the return runs, what went in is the schedule's and the lead E
+    assert lead.volume == pytest.approx(sum(flows) * dt - scheduled, abs=1e-15)
+    # four crossings of return leave b q τ (1 − r⁴)/(1 + r) ahead at 4.5 s; six crossings
+    # after it stopped, by 10.5 s, r⁶ of that
+    assert lead.volume == pytest.approx(b * q * tau * (1 - r ** 4) / (1 + r) * r ** 6,
+                                        rel=1e-9)
+    # the history holds no more than the last crossing and a margin
+    assert len(lead.t) <= tau / dt + 258
+
+
+def test_the_pump_with_the_lead_keeps_its_books_and_a_resumed_run_its_bits():
+    """ReturnFlow with a crossing time: what the paddle's inflow displaced is what left
+    the pipe; a batch is back in full to within r^k of its size k crossings after its
+    schedule has ended; a run resumed from its state pumps the same, to the bit."""
+    tau, dt, depth = 1.4, 0.002, 0.28
+    pipe = ReturnFlow(VOLUME, time_scale=tau, crossing_time=3.0)
+    displaced, copy = 0.0, None
+    for step in range(9000):  # 18 s
+        if step == 4000:
+            copy = ReturnFlow(VOLUME, time_scale=tau, crossing_time=3.0)
+            copy.restore(pipe.state())
+        u = pipe.pump(dt, depth)
+        if copy is not None:
+            assert copy.pump(dt, depth) == u
+        displaced += u * dt * depth
+        if step in (10, 11, 400):
+            pipe.land(range(step * 10, step * 10 + 7))
+            if copy is not None:
+                copy.land(range(step * 10, step * 10 + 7))
+    assert displaced == pytest.approx(pipe.returned_volume, rel=1e-12)
+    # the schedule ends 2τ after the last landing (3.6 s): 14.4 s later, 4.8 crossings
+    assert abs(pipe.pipe_volume) <= 0.75 ** 4 * 21 * VOLUME
+    assert pipe.lead.volume == pytest.approx(-pipe.pipe_volume, abs=1e-15)
 
 
 def test_landed_particles_re_enter_first_landed_first():

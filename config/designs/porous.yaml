@@ -31,9 +31,11 @@ breakwater:
   porosity: 0.5              # the experiment's; does not enter eq 5
 # the paper's wave: regular, T = 1.4 s, H = 0.105 m (Ursell number 21), absorbing piston
 # paddle moved as Fenton's stream-function wave (with the tangential surface below, the
-# incident wave at the toe within 5 % of Fenton's at dx = 0.01 m; docs/validation.md)
+# incident wave at the toe within 5 % of Fenton's at dx = 0.01 m; docs/validation.md); the
+# absorber's target holds the long wave of the wave's mass transport as measured at the
+# face, 0.65 of -M/sqrt(g d) (python -m tests.validation.face_level sloping 4)
 paddle: {x: -5.12, height: 0.105, period: 1.4, depth: 0.28, ramp_periods: 2, absorbing: true,
-         order: stream_function}
+         order: stream_function, mass_transport_gain: 0.65}
 gauges:
   - {name: g-4.0, x: -4.0, group: level}   # the mean water level, far from the structure
   - {name: g-2.0, x: -2.0}

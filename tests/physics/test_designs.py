@@ -7,10 +7,10 @@ wavelengths from the wall) instead of −5.12 m, so that four waves reach the st
 within the 8 s; everything else is the design's file.
 
 The porous design against the bare caisson is not asserted here: in this short flume at
-this spacing the two overtop alike (porous 0.0216 and vertical 0.0192 m³/m at 8 s, 0.0356
-and 0.0376 at 12 s), whereas in the full flume the porous design overtops least at both
-spacings (the workflow's `quick` preset, dx = 0.02 m: vertical +75 %; `paper`, 0.01 m:
-+31 %). With eq 11 inside the fluid, whose waves lost about 10 % a wavelength, the two had
+this spacing the two overtop alike (porous 0.0220 and vertical 0.0252 m³/m at 8 s,
+2026-12-25; 0.0216 and 0.0192 with the return and absorber before it), whereas in the full
+flume the porous design overtops least at both spacings (the workflow's `quick` preset,
+dx = 0.02 m: vertical +14 %; `paper`, 0.01 m: +12 %, 2026-12-25). With eq 11 inside the fluid, whose waves lost about 10 % a wavelength, the two had
 come out in the paper's order here as well."""
 
 from pathlib import Path
@@ -125,8 +125,9 @@ def test_the_return_keeps_the_books_in_the_flow(runs):
     displacement times the depth at its face, is the volume of the particles put back to
     within one column in front of the paddle, since a column goes in each time the
     paddle has moved a spacing forward, and by what the pump is ahead of the landings
-    (the pipe below zero), for which the column waits. (Measured 2026-12-25, sloping: 104
-    particles landed, 94 put back, 0.0397 m³/m pumped against their 0.0376.)"""
+    (the pipe below zero), for which the column waits. (Measured 2026-12-25, sloping: 103
+    particles landed, 94 put back, 0.0423 m³/m pumped against their 0.0376, the pump
+    0.0011 m³/m ahead.)"""
     for name, (_, sim, n_fluid, _) in runs.items():
         meta = sim.metadata()
         assert meta["overtopping_return"] == "recirculate", name
@@ -153,9 +154,9 @@ def test_the_flume_level_from_its_books_is_the_water_in_the_flume(runs):
     same length. The two books count a column put back differently (the particles up to
     the level beside it, the pump's offset at the still depth), so they agree to within a
     column's water, dx (d + H) / L; a wrong sign of the drift or of the returned water
-    would part them by several times that. (Measured 2026-12-25: −0.13, −0.24 and
-    +0.47 mm apart, the levels +0.65, −5.73 and −0.47 mm at 8 s: at an instant, with the
-    absorbing paddle's motion against the reflected wave in them.)"""
+    would part them by several times that. (Measured 2026-12-25, with the pump's lead:
+    +0.52, +0.33 and +0.46 mm apart, the levels −2.83, −8.45 and −4.21 mm at 8 s: at an
+    instant, with the absorbing paddle's motion against the reflected wave in them.)"""
     for name, (_, sim, _, n0) in runs.items():
         scene = sim.scene
         P = sim.particles

@@ -18,15 +18,18 @@ q / (2 √(g d)), q the mean overtopping rate from the first overtopping to the 
 (docs/validation.md, "The level's two long waves").
 
     python -m tests.validation.flume_level [design] [duration_s] [short|full] [dx]
-        [spring=PERIODS] [long_wave=MM]
+        [spring=PERIODS] [long_wave=MM] [mass_transport=GAIN] [lead=R] [return=MODE]
 
 (design: porous, vertical or sloping, default sloping; duration default 13 s; default
-short; dx default 0.02 m, the design's own flume only; the design files' steps.) Two
-settings of the absorbing paddle for comparison, neither the designs': ``spring``, the
-time scale of the spring that holds its mean position, in periods (the paddle's is 4);
-``long_wave``, a mean level (mm) taken from the absorber's target, ramped in as the
-ramp squared: the long wave by which the generation sends out the wave's mass
-transport (`tests.validation.face_level` measures it).
+short; dx default 0.02 m, the design's own flume only; the design files' steps.)
+Settings for comparison, none of them the designs': ``spring``, the time scale of the
+spring that holds the absorbing paddle's mean position, in periods (the paddle's is 4);
+``long_wave``, a mean level (mm) taken from the absorber's target on top of its own,
+ramped in as the ramp squared; ``mass_transport``, the scene's
+``paddle.mass_transport_gain`` in place of the design's (0: no mean level in the target;
+`tests.validation.face_level` measures the long wave at the face); ``lead``, the return
+pump's lead ratio r in place of `isph.recirculation.LEAD_RATIO` (below 0: no lead);
+``return``, one of the two runs only (none or recirculate).
 """
 
 import copy
@@ -36,6 +39,7 @@ import numpy as np
 from scipy import stats
 
 from isph import scene as scene_mod
+from isph.recirculation import CrossingLead
 from isph.simulation import Simulation
 from tests.physics.recording import GaugeRecord
 from tests.physics.test_designs import DESIGN_DIR, shortened
@@ -73,19 +77,25 @@ def level_change(means, first=FIRST, last=LAST):
     return a.mean() - b.mean(), float(ci.low), float(ci.high)
 
 
-def run(design, mode, duration, full=False, dx=0.02, spring=None, long_wave=0.0):
+def run(design, mode, duration, full=False, dx=0.02, spring=None, long_wave=0.0,
+        lead=None, mass_transport=None):
     if full:
         d = scene_mod.load(DESIGN_DIR / f"{design}.yaml").data
         d["dx"] = dx
     else:
         d = copy.deepcopy(shortened(design).data)
     d["overtopping"]["return"] = mode
+    if mass_transport is not None:
+        d["paddle"]["mass_transport_gain"] = mass_transport
     d.update(duration=duration, output_interval=duration)
     scene = scene_mod.from_dict(d)
     sim = Simulation(scene, progress=False)
     paddle = sim.paddle
     if spring is not None:
         paddle.drift_time = spring * paddle.period
+    if lead is not None and sim.returns is not None:  # lead < 0: none
+        sim.returns.lead = CrossingLead(sim.returns.lead.crossing_time if lead >= 0 else 0.0,
+                                        max(lead, 0.0))
     if long_wave:
         target_eta = paddle.target_eta  # this paddle's own, with the mean level taken out
 
@@ -99,10 +109,11 @@ def run(design, mode, duration, full=False, dx=0.02, spring=None, long_wave=0.0)
 
 
 def main(design="sloping", duration=13.0, flume="short", dx=0.02, spring=None,
-         long_wave=0.0):
-    for mode in ("none", "recirculate"):
+         long_wave=0.0, lead=None, modes=("none", "recirculate"), mass_transport=None):
+    for mode in modes:
         scene, sim, rec = run(design, mode, duration, full=flume == "full", dx=dx,
-                              spring=spring, long_wave=long_wave)
+                              spring=spring, long_wave=long_wave, lead=lead,
+                              mass_transport=mass_transport)
         meta = sim.metadata()
         period = float(scene.section("paddle")["period"])
         print(f"{design}, return: {mode}: " + ", ".join(f"{k} {meta[k]}" for k in BOOKS
@@ -164,12 +175,18 @@ def main(design="sloping", duration=13.0, flume="short", dx=0.02, spring=None,
 if __name__ == "__main__":
     args = [a for a in sys.argv[1:] if "=" not in a]
     settings = dict(a.split("=", 1) for a in sys.argv[1:] if "=" in a)
-    unknown = set(settings) - {"spring", "long_wave"}
+    known = ("spring", "long_wave", "lead", "mass_transport", "return")
+    unknown = set(settings) - set(known)
     if unknown:
-        sys.exit(f"flume_level: unknown setting {sorted(unknown)[0]}; spring= or long_wave=")
+        sys.exit(f"flume_level: unknown setting {sorted(unknown)[0]}; "
+                 + ", ".join(f"{k}=" for k in known))
     main(args[0] if len(args) > 0 else "sloping",
          float(args[1]) if len(args) > 1 else 13.0,
          args[2] if len(args) > 2 else "short",
          float(args[3]) if len(args) > 3 else 0.02,
          spring=float(settings["spring"]) if "spring" in settings else None,
-         long_wave=float(settings.get("long_wave", 0.0)) / 1000.0)
+         long_wave=float(settings.get("long_wave", 0.0)) / 1000.0,
+         lead=float(settings["lead"]) if "lead" in settings else None,
+         modes=(settings["return"],) if "return" in settings else ("none", "recirculate"),
+         mass_transport=(float(settings["mass_transport"]) if "mass_transport" in settings
+                         else None))
