@@ -55,7 +55,8 @@ the wave's mass transport M out as a long wave, ζ_M = −M/√(g d) (`mass_tran
 Fenton's M; −4.91 mm for the paper's wave), which an absorber whose target has no mean
 answers by creeping forward: +28 mm of the paddle by the third period, 1.6 mm of the
 designs' flume level, before anything overtops. The absorber's target holds it, ramped in
-squared, times ``mass_transport_gain`` (a scene key, 1 without it). At the face of the
+squared, times ``mass_transport_gain`` (a scene key, 0 without it: none; an order-1
+paddle, whose target is linear, has none whatever the key). At the face of the
 designs' paddle the long wave is 65 % of ζ_M (−3.2 mm at dx = 0.02 and 0.01 m, `python -m
 tests.validation.face_level sloping 4`; 0.3–1.1 m out −4.2 ± 0.6 mm), so the
 design files give 0.65.
@@ -155,7 +156,7 @@ def mass_transport_level(height, period, depth, g=9.81):
         wave = FentonWave(height=float(height), depth=float(depth), period=float(period),
                           N=20, g=float(g))
         transport = wave.c * depth - float(wave.data["Q"])
-    except RaschiiError:
+    except (RaschiiError, ValueError, ArithmeticError):
         omega = 2.0 * math.pi / period
         transport = g * wavenumber(period, depth, g) * height ** 2 / (8.0 * omega)
     return -transport / math.sqrt(g * depth)
@@ -260,12 +261,12 @@ class Paddle:
     on Madsen's A₂ (order 2 only; 1 is the theory's, a larger one a measured calibration,
     see the module's docstring); ``mass_transport_gain``: a factor on the mass
     transport's long wave in the absorber's target (`mass_transport_level`; order above
-    1; 1 the theory's, the designs' 0.65 measured at the face).
+    1; 0, the default, none; 1 the theory's; the designs' 0.65 measured at the face).
     """
 
     def __init__(self, x0, height, period, depth, stroke=None, ramp_periods=2.0,
                  absorbing=False, g=9.81, drift_periods=4.0, order=1, second_order_gain=1.0,
-                 mass_transport_gain=1.0):
+                 mass_transport_gain=0.0):
         self.x0 = float(x0)
         self.height = float(height)
         self.period = float(period)
@@ -295,9 +296,10 @@ class Paddle:
         else:
             self.stroke2 = self.bound2 = 0.0
         # the mean level at the face under the generated wave, second order in H: the long
-        # wave of its mass transport (absent from linear theory)
+        # wave of its mass transport (absent from linear theory; where the scene asks)
         self.mean_level = (mass_transport_gain * mass_transport_level(
-            first, self.period, self.depth, self.g) if self.order != 1 else 0.0)
+            first, self.period, self.depth, self.g)
+            if self.order != 1 and mass_transport_gain > 0.0 else 0.0)
         # state: its own position and velocity, and the forward offset of the return flow
         self.x = self.x0
         self.u = 0.0
@@ -369,7 +371,8 @@ class Paddle:
     def target_eta(self, t):
         """η₀(t) at the paddle face that the target motion generates, m (with the bound
         second harmonic for a second-order paddle, with all of the stream-function wave's
-        harmonics for that paddle)."""
+        harmonics for that paddle, and for either the mass transport's long wave,
+        `mean_level`, ramped in squared)."""
         r, _ = self._r(t)
         mean = r * r * self.mean_level  # second order, ramped in squared
         if self.eta_harmonics is not None:

@@ -6,22 +6,25 @@ level falls: by 13 s of the paper's case, 6–12 mm of the 20-mm freeboard, more
 design that overtops more. A laboratory keeps its level with a return pump; here the
 landed water goes into a return pipe and is pumped back through the paddle face, where it
 disturbs the wave least: as a slow inflow, the paddle's mean position moving forward by
+U_r = q_r / h (m/s), q_r its schedule below run ahead by the flume's crossing (further
+below). The schedule is
 
-    U_r = q_r / h   (m/s),   q_r(t) = 2 M_τ(t) − M_2τ(t),
+    q_s(t) = 2 M_τ(t) − M_2τ(t),
     M_w(t) = Σ_i V_i / w  over the batches i with t_i < t < t_i + w,
 
 on top of its wave motion, h the depth of water at the face (m), each batch V_i (m², per
 metre of width) landed at t_i, and τ one wave period: M_w is the moving average of the
-landings over the last w seconds. q_r is the landing rate of the present, extrapolated
+landings over the last w seconds. q_s is the landing rate of the present, extrapolated
 along a straight line through the means over the last period and the last two, centred
 τ/2 and τ ago. Its response to one batch puts back 1.5 V_i, spread evenly over the first
-period after it landed and −0.5 V_i over the second: the pump runs ahead of the landings
-and then gives the lead back, and each batch is back in full 2τ after it landed.
+period after it landed and −0.5 V_i over the second: the schedule runs ahead of the
+landings and then gives the lead back, and each batch is back by it in full 2τ after it
+landed.
 
-Overtopping comes in one pulse a wave, so this pump's flow is steady when the waves are
+Overtopping comes in one pulse a wave, so the schedule's flow is steady when the waves are
 (V/τ, `RESPONSE`'s two windows both average a whole number of periods), with no part at
 the wave's frequency or its harmonics that would beat with the generated wave, and it
-has no mean delay: under a steady overtopping the pipe holds nothing on average (between
+has no mean delay: under a steady overtopping it holds nothing on average (between
 +V/2 and −V/2 over a period; below zero it is ahead, the water it has put back not yet
 landed, as a laboratory's pump draws on the sump behind the structure). The pumps with a
 response of one sign that pass nothing at those frequencies hold at least half a
@@ -46,7 +49,11 @@ pump that follows the landings therefore leaves the flume about q/(2√(g d)) lo
 crossing (3 mm for the sloping design); with the lead the water stays within
 (1 − r)/(2 − r) of that, ±0.6 mm, and settles by r a crossing (docs/validation.md, "The
 pump run ahead by the flume's crossing"). The lead of a batch sums to nothing, so every
-batch still comes back in full.
+batch still comes back in full, to within r^k of it k crossings after its schedule ends.
+Under a steady overtopping q the lead settles at b q τ_c / (1 + r), 0.46 q τ_c: the pump
+stands that far ahead of the landings (about one wave's landing; 0.017 m³/m for the
+sloping design at dx = 0.01 m, the paddle 6 cm forward while the column waits for it),
+and up to b q τ_c in the first crossing (11 cm there).
 
 Each time the forward offset reaches a spacing dx, a column of fluid particles is put in
 the spacing in front of the paddle, where the paddle's front layer stood, up to the level
@@ -62,7 +69,8 @@ until the pump catches up; the scene's check of the paddle's travel does not cou
 
 The books: landed volume = returned volume + volume in the pipe, at every step (m², per
 metre of crest); the returned volume is what the paddle's motion has displaced, q_r
-integrated exactly over each step.
+integrated exactly over each step (the schedule's part exactly, the lead's by its
+history at the steps' ends, linear in between).
 """
 
 import bisect
@@ -211,8 +219,9 @@ class ReturnFlow:
     def pump(self, dt, depth):
         """The paddle's inflow velocity (m/s, below zero while the pump gives back its
         lead) over the next step of dt (s) for a depth of water ``depth`` (m) at its
-        face. With no water at the face the pump waits: the batches' schedules move on
-        by dt.
+        face: the schedule's volume over the step with the `CrossingLead`'s on top. With
+        no water at the face the pump waits: the batches' schedules and the lead's
+        history move on by dt.
 
         Every batch landed before the step (t_i ≤ t), so the moving average over a window
         of width w returns (Σ_i V_i · dt − Σ_{t_i + w < t + dt} V_i (t + dt − t_i − w)) / w
@@ -248,7 +257,7 @@ class ReturnFlow:
             del self.batch_t[:gone]
             del self.batch_volume[:gone]
             self.start = [s - gone for s in self.start]
-        if not self.batch_t:  # the last batch out leaves nothing behind, not a round-off
+        if not self.batch_t:  # the schedule's last batch out leaves nothing, not a round-off
             volume = self.landed_volume - self.scheduled_volume
         self.scheduled_volume += volume
         volume = self.lead.step(t1, volume, self.scheduled_volume)

@@ -150,10 +150,6 @@ def _check_consistency(d):
             raise SceneError(f"paddle.second_order_gain: scales Madsen's second-order "
                              f"motion, which a paddle of order {order} does not have "
                              f"(paddle.order: 2)")
-        if "mass_transport_gain" in pad and order == 1:
-            raise SceneError("paddle.mass_transport_gain: scales the mass transport's long "
-                             "wave, second order in H, which the target of a paddle of "
-                             "order 1 does not have (paddle.order: 2 or stream_function)")
         _check_paddle_travel(pad, d, mid_depth, solids)
     ot = d.get("overtopping")
     for key in ("x", "z_min"):

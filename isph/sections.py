@@ -101,8 +101,8 @@ class PaddleSection:
     height (m), period (s) and depth at the paddle (m), an explicit ``stroke`` (m) or
     None, the ramp-up in periods, whether it absorbs, its order (1, 2 or
     ``"stream_function"``, as the scene gives it), for order 2 the factor on Madsen's
-    second-order motion, and for an order above 1 the factor on the mass transport's long
-    wave in the absorber's target (None: 1 each)."""
+    second-order motion (None: 1), and for an order above 1 the factor on the mass
+    transport's long wave in the absorber's target (None: 0, none)."""
 
     x: float
     height: float

@@ -102,8 +102,7 @@ class Wavemaker(StepPart):
                              ramp_periods=pad.ramp_periods, absorbing=pad.absorbing,
                              g=scene.gravity, order=pad.order,
                              second_order_gain=pad.second_order_gain or 1.0,
-                             mass_transport_gain=(1.0 if pad.mass_transport_gain is None
-                                                  else pad.mass_transport_gain))
+                             mass_transport_gain=pad.mass_transport_gain or 0.0)
         self.inflow = None  # a `WaterReturn`, when the scene returns landed water
 
     def face_eta(self, particles):

@@ -141,10 +141,8 @@ def test_second_order_motion_is_madsens_transfer_function(kd):
     for t in (2.5 * period, 3.1 * period, 4.77 * period):
         assert p.target_position(t) - first.target_position(t) == pytest.approx(
             a2 * math.sin(2 * omega * t), abs=1e-12)
-        # and the target carries the mass transport's long wave (`mass_transport_level`)
         assert p.target_eta(t) - first.target_eta(t) == pytest.approx(
-            bound * math.cos(2 * omega * t) + p.mean_level, abs=1e-12)
-    assert first.mean_level == 0.0 and p.mean_level < 0.0
+            bound * math.cos(2 * omega * t), abs=1e-12)
 
 
 @pytest.mark.parametrize("height", [0.005, 0.105])
@@ -171,7 +169,8 @@ def test_the_mass_transport_long_wave_is_the_waves_mean_flux_over_the_long_wave_
         omega = 2 * math.pi / period
         linear = g * wavenumber(period, depth, g) * height ** 2 / (8 * omega)
         assert level == pytest.approx(-linear / math.sqrt(g * depth), rel=0.02)
-    p = Paddle(0.0, height, period, depth, ramp_periods=2, order=2, g=g)
+    p = Paddle(0.0, height, period, depth, ramp_periods=2, order=2, g=g,
+               mass_transport_gain=1.0)
     assert p.mean_level == level
     after = p.ramp + period * np.arange(32) / 32  # one period after the ramp: its mean
     assert np.mean([p.target_eta(t) for t in after]) == pytest.approx(level, abs=1e-12)
@@ -215,35 +214,33 @@ def test_the_second_order_gain_scales_madsens_motion_and_not_the_bound_harmonic(
 
 
 def test_the_mass_transport_gain_scales_the_targets_long_wave_and_nothing_else():
-    """``mass_transport_gain`` g: the target's mean g ζ_M, its motion unchanged; the
-    scene passes it to the paddle for an order above 1 and refuses it for order 1 and
-    outside [0, 2] in one line naming the field."""
+    """``mass_transport_gain`` g: the target's mean g ζ_M (none without it), its motion
+    unchanged; the scene passes it to the paddle, an order-1 paddle has no mean whatever
+    it says (so a variant of a design may change the order alone), and a gain outside
+    [0, 2] is refused in one line naming the field."""
     from isph.paddle import mass_transport_level
 
     height, period, depth = 0.105, 1.4, 0.28
     p = Paddle(0.0, height, period, depth, ramp_periods=2, order=2, mass_transport_gain=0.65)
-    full = Paddle(0.0, height, period, depth, ramp_periods=2, order=2)
-    assert p.mean_level == pytest.approx(0.65 * mass_transport_level(height, period, depth))
+    none = Paddle(0.0, height, period, depth, ramp_periods=2, order=2)
+    level = mass_transport_level(height, period, depth)
+    assert none.mean_level == 0.0 and p.mean_level == pytest.approx(0.65 * level)
+    assert Paddle(0.0, height, period, depth, order=1, mass_transport_gain=1.0).mean_level == 0.0
     for t in (0.7, 2.5 * period, 4.77 * period):
         r = p._r(t)[0]
-        assert p.target_eta(t) - full.target_eta(t) == pytest.approx(
-            -0.35 * r * r * full.mean_level, abs=1e-15)
-        assert p.target_position(t) == full.target_position(t)
+        assert p.target_eta(t) - none.target_eta(t) == pytest.approx(
+            0.65 * r * r * level, abs=1e-15)
     d = flume().data
     ok = scene_mod.from_dict(copy_with_paddle(d, order=2, mass_transport_gain=0.65))
     assert ok.paddle.mass_transport_gain == 0.65
     wavemaker = step_parts.Wavemaker(ok, particles.from_scene(ok))
     assert wavemaker.paddle.mean_level == pytest.approx(
         0.65 * mass_transport_level(ok.paddle.height, ok.paddle.period, ok.paddle.depth))
-    for paddle, message in (
-            ({"order": 2, "mass_transport_gain": 2.5}, "paddle.mass_transport_gain: 2.5 is "
-             "greater than the maximum of 2"),
-            ({"order": 1, "mass_transport_gain": 0.65}, "paddle.mass_transport_gain: "
-             "scales the mass transport's long wave, second order in H, which the target "
-             "of a paddle of order 1 does not have (paddle.order: 2 or stream_function)")):
-        with pytest.raises(scene_mod.SceneError) as err:
-            scene_mod.from_dict(copy_with_paddle(d, **paddle))
-        assert str(err.value) == message
+    order_1 = scene_mod.from_dict(copy_with_paddle(d, order=1, mass_transport_gain=0.65))
+    assert step_parts.Wavemaker(order_1, particles.from_scene(order_1)).paddle.mean_level == 0.0
+    with pytest.raises(scene_mod.SceneError) as err:
+        scene_mod.from_dict(copy_with_paddle(d, order=2, mass_transport_gain=2.5))
+    assert str(err.value) == "paddle.mass_transport_gain: 2.5 is greater than the maximum of 2"
 
 
 def test_second_order_velocity_is_the_derivative_of_the_position():
@@ -329,8 +326,7 @@ def test_stream_function_paddle_starts_at_rest_and_moves_with_its_face_elevation
     """Ramped in (the n-th harmonic with the ramp's n-th power), the paddle starts at rest
     at its rest position; its velocity is the derivative of its position; after the ramp
     the target elevation at the face is Fenton's surface at the face's phase k(X − x0) −
-    ωt, from raschii, to 1e-5 m, on the mass transport's long wave (`mass_transport_level`,
-    as every paddle of order above 1 has it)."""
+    ωt, from raschii, to 1e-5 m."""
     from raschii import FentonWave
 
     height, period, depth, x0 = 0.105, 1.4, 0.28, -5.12
@@ -345,7 +341,7 @@ def test_stream_function_paddle_starts_at_rest_and_moves_with_its_face_elevation
     for t in (3.0, 3.37, 4.1, 5.5):
         phase = wave.k * (p.target_position(t) - x0) - omega * t
         eta = wave.surface_elevation(np.atleast_1d(phase / wave.k))[0] - depth
-        assert p.target_eta(t) == pytest.approx(eta + p.mean_level, abs=1e-5)
+        assert p.target_eta(t) == pytest.approx(eta, abs=1e-5)
 
 
 def test_the_default_order_follows_the_ursell_number():

@@ -1,7 +1,8 @@
 """The return pipe of `isph.recirculation`: its books balance at every step, each batch
-comes back by the pump's schedule, a landing every period comes back as a steady flow
-with no mean delay, the paddle's inflow displaces exactly what it pumps, and landed
-particles re-enter first landed first."""
+comes back by the pump's schedule, a landing every period comes back by the schedule as
+a steady flow with no mean delay, the lead by the flume's crossing runs ahead of the
+schedule by its own rule and gives it back, the paddle's inflow displaces exactly what it
+pumps, and landed particles re-enter first landed first."""
 
 import math
 
@@ -90,8 +91,6 @@ def test_the_lead_pumps_a_steady_return_ahead_by_a_crossing_and_gives_it_back():
     mids = t0 + tau * (np.arange(4) + 0.5)  # the middle of crossings 0-3
     for k, mid in enumerate(mids):
         assert flows[int(round(mid / dt))] == pytest.approx(q * (1 + b * (-r) ** k), rel=1e-9)
-    # while the return runs, what went in is the schedule's and the lead E
-    assert lead.volume == pytest.approx(sum(flows) * dt - scheduled, abs=1e-15)
     # four crossings of return leave b q τ (1 − r⁴)/(1 + r) ahead at 4.5 s; six crossings
     # after it stopped, by 10.5 s, r⁶ of that
     assert lead.volume == pytest.approx(b * q * tau * (1 - r ** 4) / (1 + r) * r ** 6,
@@ -101,28 +100,49 @@ def test_the_lead_pumps_a_steady_return_ahead_by_a_crossing_and_gives_it_back():
 
 
 def test_the_pump_with_the_lead_keeps_its_books_and_a_resumed_run_its_bits():
-    """ReturnFlow with a crossing time: what the paddle's inflow displaced is what left
-    the pipe; a batch is back in full to within r^k of its size k crossings after its
-    schedule has ended; a run resumed from its state pumps the same, to the bit."""
+    """ReturnFlow with a crossing time: a batch is back in full to within r^k of its size
+    k crossings after its schedule has ended, the pipe then holding exactly what the
+    lead has put in ahead; a run resumed from its state in the middle of a schedule
+    pumps the same, to the bit."""
     tau, dt, depth = 1.4, 0.002, 0.28
     pipe = ReturnFlow(VOLUME, time_scale=tau, crossing_time=3.0)
-    displaced, copy = 0.0, None
+    copy = None
     for step in range(9000):  # 18 s
-        if step == 4000:
+        if step == 300:  # two batches being pumped back, a third to land at step 400
+            assert pipe.batch_t
             copy = ReturnFlow(VOLUME, time_scale=tau, crossing_time=3.0)
             copy.restore(pipe.state())
         u = pipe.pump(dt, depth)
         if copy is not None:
             assert copy.pump(dt, depth) == u
-        displaced += u * dt * depth
         if step in (10, 11, 400):
             pipe.land(range(step * 10, step * 10 + 7))
             if copy is not None:
                 copy.land(range(step * 10, step * 10 + 7))
-    assert displaced == pytest.approx(pipe.returned_volume, rel=1e-12)
+    assert copy.returned_volume == pipe.returned_volume and copy.lead.t == pipe.lead.t
     # the schedule ends 2τ after the last landing (3.6 s): 14.4 s later, 4.8 crossings
     assert abs(pipe.pipe_volume) <= 0.75 ** 4 * 21 * VOLUME
     assert pipe.lead.volume == pytest.approx(-pipe.pipe_volume, abs=1e-15)
+
+
+def test_under_a_steady_overtopping_the_lead_keeps_the_pump_a_constant_volume_ahead():
+    """A landing of V every period τ: the schedule holds nothing on average, and the lead
+    settles at b q τ_c / (1 + r) ahead of it (q = V/τ; from E = b q τ_c − r E), so the
+    pipe stands at minus that on average, the paddle forward by it while the column
+    waits for the landings."""
+    tau, dt, depth, per_step, crossing = 1.4, 0.002, 0.28, 700, 1.0
+    pipe = ReturnFlow(VOLUME, time_scale=tau, crossing_time=crossing)
+    held = []
+    for step in range(40 * per_step):  # 56 s: 56 crossings, the lead settled to 0.75⁴⁸
+        pipe.pump(dt, depth)
+        held.append(pipe.pipe_volume)
+        if step % per_step == 123:
+            pipe.land(range(10))
+    b, r, q = 1.0 / (2.0 - 0.75), 0.75, 10 * VOLUME / tau
+    ahead = b * q * crossing / (1.0 + r)
+    assert pipe.lead.volume == pytest.approx(ahead, rel=1e-6)
+    # (the schedule's sawtooth sampled before each landing: half a step of it, V/1400)
+    assert np.mean(held[-10 * per_step:]) == pytest.approx(-ahead, abs=10 * VOLUME * 1e-3)
 
 
 def test_landed_particles_re_enter_first_landed_first():

@@ -136,8 +136,9 @@ properties:
       order: {enum: [1, 2, stream_function]}
       # order 2 only: a measured factor on Madsen's A2 (isph.paddle), 1 without it
       second_order_gain: {type: number, exclusiveMinimum: 0, maximum: 4}
-      # order 2 or stream_function: a measured factor on the mass transport's long wave in
-      # the absorber's target (isph.paddle.mass_transport_level), 1 without it
+      # order 2 or stream_function: a factor on the mass transport's long wave in the
+      # absorber's target (isph.paddle.mass_transport_level; 1 the theory's), 0 without it;
+      # order 1 has none whatever the key
       mass_transport_gain: {type: number, minimum: 0, maximum: 2}
   gauges:
     type: array

@@ -125,7 +125,8 @@ def test_the_return_keeps_the_books_in_the_flow(runs):
     displacement times the depth at its face, is the volume of the particles put back to
     within one column in front of the paddle, since a column goes in each time the
     paddle has moved a spacing forward, and by what the pump is ahead of the landings
-    (the pipe below zero), for which the column waits. (Measured 2026-12-25, sloping: 103
+    (the pipe below zero), for which the column waits, or behind them while it gives its
+    lead back. (Measured 2026-12-25, sloping: 103
     particles landed, 94 put back, 0.0423 m³/m pumped against their 0.0376, the pump
     0.0011 m³/m ahead.)"""
     for name, (_, sim, n_fluid, _) in runs.items():
@@ -140,7 +141,7 @@ def test_the_return_keeps_the_books_in_the_flow(runs):
         paddle = sim.scene.section("paddle")
         column = dx * (paddle["depth"] + paddle["height"])
         put_back = meta["particles_returned"] * dx * dx
-        lead = max(0.0, -meta["return_pipe_volume_m2"])
+        lead = abs(meta["return_pipe_volume_m2"])  # ahead, or giving its lead back
         assert abs(meta["returned_volume_m2"] - put_back) <= column + lead, (name, meta)
 
 

@@ -97,7 +97,8 @@ def run(design, mode, duration, full=False, dx=0.02, spring=None, long_wave=0.0,
         sim.returns.lead = CrossingLead(sim.returns.lead.crossing_time if lead >= 0 else 0.0,
                                         max(lead, 0.0))
     if long_wave:
-        target_eta = paddle.target_eta  # this paddle's own, with the mean level taken out
+        # this paddle's own target (its mean level included), and lowered: less long_wave
+        target_eta = paddle.target_eta
 
         def lowered(t):
             return target_eta(t) - paddle._r(t)[0] ** 2 * long_wave

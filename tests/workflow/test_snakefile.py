@@ -36,6 +36,16 @@ def test_a_preset_chosen_on_the_command_line():
     assert "results/paper/" not in proc.output
 
 
+def test_a_change_of_the_paddles_order_alone_plans():
+    """config/changes/: a preset that sets the designs' paddle to order 1 and nothing else
+    (their mass-transport gain then has nothing to scale) is planned, its scenes valid."""
+    proc = snakemake("-n", "--forceall", "--cores", "2", "--configfile",
+                     "config/config.yaml", "config/changes/config.yaml", "--config",
+                     "preset=quick_order_1")
+    assert proc.returncode == 0, proc.output
+    assert "results/quick_order_1/vertical/r2/particles.nc" in proc.output
+
+
 def test_validation_scenes_are_a_separate_target():
     scenes = sorted(p.stem for p in (ROOT / "config" / "scenes").glob("*.yaml"))
     proc = snakemake("-n", "--forceall", "--cores", "2", "validation")
