@@ -19,6 +19,7 @@ q / (2 √(g d)), q the mean overtopping rate from the first overtopping to the 
 
     python -m tests.validation.flume_level [design] [duration_s] [short|full] [dx]
         [spring=PERIODS] [long_wave=MM] [mass_transport=GAIN] [lead=R] [return=MODE]
+        [crest=Z]
 
 (design: porous, vertical or sloping, default sloping; duration default 13 s; default
 short; dx default 0.02 m, the design's own flume only; the design files' steps.)
@@ -29,7 +30,8 @@ ramped in as the ramp squared; ``mass_transport``, the scene's
 ``paddle.mass_transport_gain`` in place of the design's (0: no mean level in the target;
 `tests.validation.face_level` measures the long wave at the face); ``lead``, the return
 pump's lead ratio r in place of `isph.recirculation.LEAD_RATIO` (below 0: no lead);
-``return``, one of the two runs only (none or recirculate).
+``return``, one of the two runs only (none or recirculate); ``crest``, the
+structure's ``breakwater.crest_level`` (m; 0.3 m: nothing overtops).
 """
 
 import copy
@@ -78,7 +80,7 @@ def level_change(means, first=FIRST, last=LAST):
 
 
 def run(design, mode, duration, full=False, dx=0.02, spring=None, long_wave=0.0,
-        lead=None, mass_transport=None):
+        lead=None, mass_transport=None, crest=None):
     if full:
         d = scene_mod.load(DESIGN_DIR / f"{design}.yaml").data
         d["dx"] = dx
@@ -87,6 +89,8 @@ def run(design, mode, duration, full=False, dx=0.02, spring=None, long_wave=0.0,
     d["overtopping"]["return"] = mode
     if mass_transport is not None:
         d["paddle"]["mass_transport_gain"] = mass_transport
+    if crest is not None:
+        d["breakwater"]["crest_level"] = crest
     d.update(duration=duration, output_interval=duration)
     scene = scene_mod.from_dict(d)
     sim = Simulation(scene, progress=False)
@@ -110,11 +114,12 @@ def run(design, mode, duration, full=False, dx=0.02, spring=None, long_wave=0.0,
 
 
 def main(design="sloping", duration=13.0, flume="short", dx=0.02, spring=None,
-         long_wave=0.0, lead=None, modes=("none", "recirculate"), mass_transport=None):
+         long_wave=0.0, lead=None, modes=("none", "recirculate"), mass_transport=None,
+         crest=None):
     for mode in modes:
         scene, sim, rec = run(design, mode, duration, full=flume == "full", dx=dx,
                               spring=spring, long_wave=long_wave, lead=lead,
-                              mass_transport=mass_transport)
+                              mass_transport=mass_transport, crest=crest)
         meta = sim.metadata()
         period = float(scene.section("paddle")["period"])
         print(f"{design}, return: {mode}: " + ", ".join(f"{k} {meta[k]}" for k in BOOKS
@@ -176,7 +181,7 @@ def main(design="sloping", duration=13.0, flume="short", dx=0.02, spring=None,
 if __name__ == "__main__":
     args = [a for a in sys.argv[1:] if "=" not in a]
     settings = dict(a.split("=", 1) for a in sys.argv[1:] if "=" in a)
-    known = ("spring", "long_wave", "lead", "mass_transport", "return")
+    known = ("spring", "long_wave", "lead", "mass_transport", "return", "crest")
     unknown = set(settings) - set(known)
     if unknown:
         sys.exit(f"flume_level: unknown setting {sorted(unknown)[0]}; "
@@ -190,4 +195,5 @@ if __name__ == "__main__":
          lead=float(settings["lead"]) if "lead" in settings else None,
          modes=(settings["return"],) if "return" in settings else ("none", "recirculate"),
          mass_transport=(float(settings["mass_transport"]) if "mass_transport" in settings
-                         else None))
+                         else None),
+         crest=float(settings["crest"]) if "crest" in settings else None)
