@@ -51,14 +51,14 @@ class Simulation:
         self.clock = Clock(next_checkpoint=scene.checkpoint_interval or 0.0)
         self.stable_dt_now = self.dt_max  # s, the stable step the current step was cut from
         self.guards = Guards(scene, self.particles, ts.dt_min)
-        self.parts = step_parts.from_scene(scene, self.particles)
+        f = self.particles.kind == FLUID
+        self.still_water_length = diagnostics.still_water_length(
+            self.particles.z[f], scene.still_water_level, scene.dx)  # m
+        self.parts = step_parts.from_scene(scene, self.particles, self.still_water_length)
         self.outflow = self._part(step_parts.Outflow)
         self.wavemaker = self._part(step_parts.Wavemaker)
         self.overtopping_line = self._part(step_parts.OvertoppingLine)
         self.water_return = self._part(step_parts.WaterReturn)
-        f = self.particles.kind == FLUID
-        self.still_water_length = diagnostics.still_water_length(
-            self.particles.z[f], scene.still_water_level, scene.dx)  # m
 
     def _part(self, kind):
         return next((p for p in self.parts if isinstance(p, kind)), None)

@@ -198,13 +198,10 @@ class WaterReturn(StepPart):
     as an inflow through the paddle face, and once the paddle has moved a spacing forward
     a column of landed particles takes the spacing in front of it."""
 
-    def __init__(self, scene, particles, wavemaker, line):
+    def __init__(self, scene, particles, wavemaker, line, still_water_length):
         paddle = wavemaker.paddle
-        fluid = particles.kind == FLUID
-        length = diagnostics.still_water_length(particles.z[fluid], scene.still_water_level,
-                                                scene.dx)
-        # the flume's long-wave crossing, L/√(g d), for the pump's lead
-        crossing = length / math.sqrt(paddle.g * paddle.depth) if paddle.depth > 0 else 0.0
+        # the flume's long-wave crossing, L/√(g d) (s), L the still-water surface's length
+        crossing = still_water_length / math.sqrt(paddle.g * paddle.depth)
         self.flow = ReturnFlow(particles.mass / scene.rho0, paddle.period, crossing)
         self.dx = scene.dx
         self.rho0 = scene.rho0
@@ -257,9 +254,11 @@ class WaterReturn(StepPart):
                 "return_pipe_volume_m2": self.flow.pipe_volume}
 
 
-def from_scene(scene, particles):
+def from_scene(scene, particles, still_water_length):
     """The parts the scene declares, in the order they act: the outflow, then the paddle,
-    the overtopping line and the return where the scene has them."""
+    the overtopping line and the return where the scene has them (the return's lead
+    takes the flume's crossing from the still-water surface's ``still_water_length``,
+    m, `diagnostics.still_water_length`)."""
     parts = [Outflow(scene.domain)]
     wavemaker = line = None
     if scene.paddle is not None:
@@ -269,5 +268,6 @@ def from_scene(scene, particles):
         line = OvertoppingLine(scene, particles)
         parts.append(line)
         if scene.overtopping.return_mode == "recirculate":
-            parts.append(WaterReturn(scene, particles, wavemaker, line))
+            parts.append(WaterReturn(scene, particles, wavemaker, line,
+                                     still_water_length))
     return parts

@@ -12,7 +12,7 @@ rest position. It prints beside them two mean levels of theory:
 
 - the long wave by which a paddle with no mean velocity sends out the wave's mass
   transport, −M / √(g d), with M the mass transport of Fenton's wave at zero Eulerian
-  mean current (m²/s; by quadrature of raschii's velocities under one wavelength);
+  mean current (m²/s; `isph.paddle.mass_transport_level`, M = c d − Q);
 - the wave's set-down, −k H² / (8 sinh 2kd) (Fenton's k).
 
 The first reflection from the structure reaches the face 2 L / √(g d) after the waves
@@ -37,24 +37,6 @@ from isph.paddle import mass_transport_level
 from isph.particles import FLUID
 from isph.simulation import Simulation
 from tests.physics.test_designs import DESIGN_DIR
-
-
-def mass_transport(height, period, depth, g=9.81, columns=200, levels=200):
-    """M (m²/s): the period-mean volume flux under Fenton's wave (raschii, zero Eulerian
-    mean current below the trough), the mean over one wavelength of ∫ u dz from the bed
-    to the surface."""
-    from raschii import FentonWave
-
-    wave = FentonWave(height=height, depth=depth, period=period, N=waves.FOURIER_TERMS,
-                      g=g)
-    xs = np.linspace(0.0, 2.0 * math.pi / wave.k, columns, endpoint=False)
-    flux = []
-    for x in xs:
-        top = float(wave.surface_elevation(np.array([x]))[0])
-        z = np.linspace(0.0, top, levels)
-        u = wave.velocity(np.full_like(z, x), z)[:, 0]
-        flux.append(np.trapezoid(u, z))
-    return float(np.mean(flux)), wave.k
 
 
 # fixed gauges this far in front of the paddle's rest position (m): the long wave's mean
@@ -102,8 +84,9 @@ def main(design="sloping", periods=4, dx=0.02):
 
     g = abs(scene.gravity)
     depth, height = float(pad["depth"]), float(pad["height"])
-    m, k = mass_transport(height, period, depth, g)
     c0 = math.sqrt(g * depth)
+    level = mass_transport_level(height, period, depth, g)  # −M/√(g d)
+    k = 2.0 * math.pi / waves.fenton(height, period, depth, g).length
     back = 2.0 * (-float(pad["x"])) / c0
     print(f"{design}, dx = {dx} m, paddle not absorbing; the first reflection is back at "
           f"the face after 2 L / sqrt(g d) = {back:.2f} s ({back / period:.1f} periods)")
@@ -114,16 +97,14 @@ def main(design="sloping", periods=4, dx=0.02):
               f"difference {1000 * (eta[s] - target[s]).mean():+.2f} mm; at "
               + ", ".join(f"{x:.1f}" for x in FIXED) + " m from the paddle "
               + " ".join(f"{1000 * m:+.2f}" for m in fixed[s].mean(axis=0)) + " mm")
-    print(f"  Fenton's mass transport M = {m:.5f} m^2/s: the long wave -M/sqrt(g d) = "
-          f"{-1000 * m / c0:+.2f} mm (isph.paddle.mass_transport_level "
-          f"{1000 * mass_transport_level(height, period, depth, g):+.2f} mm); the set-down "
-          f"-kH^2/(8 sinh 2kd) = "
+    print(f"  Fenton's mass transport M = {-level * c0:.5f} m^2/s: the long wave "
+          f"-M/sqrt(g d) = {1000 * level:+.2f} mm; the set-down -kH^2/(8 sinh 2kd) = "
           f"{-1000 * k * height ** 2 / (8 * math.sinh(2 * k * depth)):+.2f} mm")
     late = (t >= 2 * period) & (t < periods * period - 1e-9)
     if late.any():
         print(f"  periods 3-{periods}: the difference at the face over -M/sqrt(g d), the "
               f"designs' paddle.mass_transport_gain: "
-              f"{(eta[late] - target[late]).mean() / (-m / c0):.3f}")
+              f"{(eta[late] - target[late]).mean() / level:.3f}")
 
 
 if __name__ == "__main__":
