@@ -145,7 +145,11 @@ def _check_consistency(d):
         mid_depth = max(r["box"][3] for r in d["fluid_regions"]) - 0.5 * pad["depth"]
         if _inside_any(pad["x"] + 0.5 * d["dx"], mid_depth, solids):
             raise SceneError(f"paddle.x: {pad['x']} puts the paddle's face inside a solid")
-        order = _paddle_order(pad, abs(float(d["gravity"])))
+        try:
+            order = _paddle_order(pad, abs(float(d["gravity"])))
+        except (OverflowError, ZeroDivisionError, ValueError):  # e.g. a subnormal depth
+            raise SceneError(f"paddle: period {pad['period']} s in depth {pad['depth']} m is "
+                             f"outside what linear wavemaker theory can evaluate") from None
         if "second_order_gain" in pad and order != 2:
             raise SceneError(f"paddle.second_order_gain: scales Madsen's second-order "
                              f"motion, which a paddle of order {order} does not have "

@@ -20,6 +20,10 @@ def test_defaults_are_filled(tank_scene):
     (lambda d: d["domain"].update(xmni=0), "domain.xmni: unknown key (did you mean 'xmin'?)"),
     (lambda d: d.update(dx=-0.01), "dx: -0.01 is less than or equal to the minimum of 0"),
     (lambda d: d.update(dx="fine"), "dx: 'fine' is not of type 'number'"),
+    # a subnormal paddle depth (the fuzz test's find): the Ursell number's d³ is 0
+    (lambda d: d.update(paddle={"x": 0.1, "height": 0.03, "period": 1.0, "depth": 5e-324}),
+     "paddle: period 1.0 s in depth 5e-324 m is outside what linear wavemaker theory can "
+     "evaluate"),
     # a subnormal spacing (the fuzz test's find): refused before the lattice is counted
     (lambda d: d.update(dx=2.225073858507203e-309), "dx: 2.225073858507203e-309 puts inf "
      "lattice nodes in the domain, more than the 5e+06 this solver is meant for"),
